@@ -12,7 +12,8 @@ Fig. B-1 is missing from the text; the layer stack pedcert builds from the descr
                                     FTH), rear (Tr side, RTH) and lateral (STH) faces, where B-6
                                     gives a thickness (pedcert reading of "wrapping front / rear /
                                     side interface layer": the block ends along the contour, as
-                                    the curve ends are named Ld / Tr)
+                                    the curve ends are named Ld / Tr); ceil(OF / h) rows through
+                                    the depth, so that a thin wall can buckle
   compaction layer                  rigid shells on the back face of the foam, the end stop (the
                                     kernel's contact with the interface layer makes it one)
   skeleton                          rigid bulkhead carrying the remaining mass (pedcert_assumptions)
@@ -343,7 +344,12 @@ def build_mesh(
                     hexes.append(lo + hi)
                     hexa_part.append(fp)
                 quad(fn(r, j, nl), fn(r, j + 1, nl), fn(r + 1, j + 1, nl), fn(r + 1, j, nl), cp)
-        # Wrapping layers on the block's faces where table B-6 gives a thickness.
+        # Wrapping layers on the block's faces where table B-6 gives a thickness. They get
+        # ceil(OF / h) rows through the depth whatever the foam's layer count: a wall one element
+        # tall cannot buckle (bilinear shells), so a 0.4 mm steel side wall loaded edge-on acted
+        # as a strut (FCR case 8: 29.7 mm deflection at h 40, 101.7 mm with the wall removed).
+        # Rows between the faces are the wall's own nodes where the foam has fewer layers.
+        nw = foam_layers(depth, h)
         for layer_name, th, faces in (
             ("wrap_front", m.FTH, "front"),
             ("wrap_rear", m.RTH, "rear"),
@@ -360,25 +366,25 @@ def build_mesh(
                 thickness=th,
                 rigid=False,
             )
-            for layer in range(nl):
+            for k in range(nw):
                 if faces in ("front", "rear"):
                     r = r0 if faces == "front" else r1
                     for j in cols[:-1]:
                         quad(
-                            fn(r, j, layer),
-                            fn(r, j + 1, layer),
-                            fn(r, j + 1, layer + 1),
-                            fn(r, j, layer + 1),
+                            fn(r, j, k, nl=nw),
+                            fn(r, j + 1, k, nl=nw),
+                            fn(r, j + 1, k + 1, nl=nw),
+                            fn(r, j, k + 1, nl=nw),
                             wp,
                         )
                 else:
                     for r in range(r0, r1):
                         for j in (cols[0], cols[-1]):
                             quad(
-                                fn(r, j, layer),
-                                fn(r + 1, j, layer),
-                                fn(r + 1, j, layer + 1),
-                                fn(r, j, layer + 1),
+                                fn(r, j, k, nl=nw),
+                                fn(r + 1, j, k, nl=nw),
+                                fn(r + 1, j, k + 1, nl=nw),
+                                fn(r, j, k + 1, nl=nw),
                                 wp,
                             )
 
