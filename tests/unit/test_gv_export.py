@@ -32,6 +32,26 @@ def test_mesh_round_trip(rds_deck):
     np.testing.assert_array_equal(tied, np.unique(mesh.hexes[~keep]))
 
 
+def test_free_slivers_are_left_out_but_not_tied(tmp_path):
+    """sliver_tie=False: the same elements as the default deck, no tie set and no *CONSTRAINED_EXTRA_NODES,
+    so the kernel compiles the sliver strip's interface nodes as free nodes (not in the vehicle body)."""
+    from pedcert.solve import compile_deck
+
+    path = tmp_path / "rds_free.k"
+    write_deck("RDS", path, 40.0, sliver_tie=False)
+    deck, mesh = read_deck(path), run_mesh("RDS", 40.0)
+    sliver = sliver_columns(mesh, ex.RUN_DEFAULTS["sliver_ratio"])
+    assert len(deck.solid_id) == (~sliver).sum() and ex.NSET_SLIVER not in deck.nsets and not deck.extra_nodes
+    deck.add("CONTROL_TERMINATION", endtim=1.0)
+    model, _ = compile_deck(deck)
+    (bodies,) = [s for s in model.stages if type(s).__name__ == "RigidBodies"]
+    body_nodes = set(bodies.bodies[0].nodes)
+    interface = [i for i, p in enumerate(mesh.parts) if p.layer == "interface"]
+    strip = np.intersect1d(np.unique(mesh.hexes[sliver]), mesh.shells[np.isin(mesh.shell_part, interface)])
+    rows = deck.node_rows(ex.NODE_ID0 + 1 + strip)
+    assert len(strip) > 0 and not body_nodes & set(rows.tolist())
+
+
 def test_materials_and_rigid_body(rds_deck):
     deck, mesh = rds_deck
     b6 = load_b6()

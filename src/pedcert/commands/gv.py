@@ -128,6 +128,9 @@ def export(
         bool,
         typer.Option("--layered", help="Keep the layered foam (default: one hexahedron through the depth)."),
     ] = False,
+    free_slivers: Annotated[
+        bool, typer.Option("--free-slivers", help="Sliver columns' nodes free (not tied to the body).")
+    ] = False,
 ) -> None:
     """Write the vehicle as an LS-DYNA keyword deck: the model pedcert runs.
 
@@ -157,6 +160,7 @@ def export(
             foam_single_layer=not layered,
             foam_form=foam_form,
             sliver_ratio=sliver_ratio or None,
+            sliver_tie=not free_slivers,
         ),
     )
     typer.echo(summary)
@@ -182,6 +186,12 @@ def impactor(
             help="Keep the decks that run: <NAME>_vehicle.k and <NAME>_case<k>.k (pedcert solve them).",
         ),
     ] = None,
+    free_slivers: Annotated[
+        bool,
+        typer.Option(
+            "--free-slivers", help="Sliver columns' nodes free (default: tied to the body, as in runs)."
+        ),
+    ] = False,
 ) -> None:
     """The rigid-cylinder load cases of table 5: set-up, run, force-deflection CSV and plot.
 
@@ -215,11 +225,19 @@ def impactor(
             err=True,
         )
         raise typer.Exit(EXIT_CASE_FAILED)
-    _run_impactor_cases(shape, ids, out, h, t_end, 2 if sri else 1, threads, write_decks)
+    _run_impactor_cases(shape, ids, out, h, t_end, 2 if sri else 1, threads, write_decks, not free_slivers)
 
 
 def _run_impactor_cases(
-    shape, ids, out: Path, h, t_end: float, hexa_form: int, threads: int, decks: Path | None = None
+    shape,
+    ids,
+    out: Path,
+    h,
+    t_end: float,
+    hexa_form: int,
+    threads: int,
+    decks: Path | None = None,
+    sliver_tie: bool = True,
 ) -> None:
     import time
 
@@ -240,6 +258,7 @@ def _run_impactor_cases(
             raise typer.Exit(EXIT_BAD_INPUT) from None
     typer.echo(
         f"mesh h = {mesh.element_size:g} mm (single-layer foam), foam hexa form {hexa_form}, "
+        f"sliver columns {'tied to the body' if sliver_tie else 'free'}, "
         f"t_end {t_end:g} ms -> {out}" + (f"; decks in {decks}" if decks is not None else "")
     )
     typer.echo(
@@ -262,6 +281,7 @@ def _run_impactor_cases(
                 hexa_form=hexa_form,
                 deck_dir=decks,
                 write_vehicle=cid == ids[0],
+                sliver_tie=sliver_tie,
             )
         except (DeckError, OSError) as err:
             typer.echo(f"error: case {cid}: {err}", err=True)

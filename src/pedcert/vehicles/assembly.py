@@ -61,6 +61,7 @@ def impactor_model(
     hexa_form: int = RUN_DEFAULTS["foam_form"],
     deck_dir: Path | None = None,
     write_vehicle: bool = True,
+    sliver_tie: bool = RUN_DEFAULTS["sliver_tie"],
 ) -> ImpactorModel:
     """Kernel model of table-5 case ``case_id`` on ``shape``: the written case deck, read and compiled.
 
@@ -68,6 +69,7 @@ def impactor_model(
     single-layer foam). ``hexa_form``: foam element (1 one-point + FB stiffness hourglass, the runs'
     default; 2 selective-reduced). ``deck_dir``: where the vehicle include and the case deck are written
     (kept); None: a temporary folder. ``write_vehicle`` False reuses the include already in ``deck_dir``.
+    ``sliver_tie`` False leaves the sliver columns' nodes free instead of tying them to the body.
     """
     from pedcert.deck import read_deck
     from pedcert.solve import compile_deck
@@ -77,7 +79,7 @@ def impactor_model(
     with tempfile.TemporaryDirectory(prefix="pedcert-impactor-") as tmp:
         folder = Path(deck_dir) if deck_dir is not None else Path(tmp)
         if write_vehicle or deck_dir is None:
-            write_vehicle_include(mesh, folder, foam_form=hexa_form)
+            write_vehicle_include(mesh, folder, foam_form=hexa_form, sliver_tie=sliver_tie)
         cd = write_case_deck(case, mesh, folder, t_end)
         model, rep = compile_deck(read_deck(cd.path), threads=threads)
     body = next(b for b, pids in enumerate(rep.body_parts) if IMPACTOR_PID in pids)

@@ -40,8 +40,11 @@ Run option -> keyword (what the kernel does with it, ``pedcert.solve`` honours e
   CON2 = 7 (rotations held): x translation only. Skeleton density: table B-1 mass minus every other
   element, so the model weighs table B-1 (the foam and shell mass at body nodes goes to the body).
 * ``sliver_ratio``: sliver foam columns (:func:`pedcert.vehicles.mesh_ops.sliver_columns`) are left
-  out of *ELEMENT_SOLID; their nodes are *SET_NODE_LIST 7501, tied to the skeleton with
-  *CONSTRAINED_EXTRA_NODES_SET.
+  out of *ELEMENT_SOLID; with ``sliver_tie`` (default) their nodes are *SET_NODE_LIST 7501, tied to
+  the skeleton with *CONSTRAINED_EXTRA_NODES_SET. The tie makes the outer 50-100 mm of the spoiler,
+  bumper, grill (and MPV/RDS bonnet lead) ends rigid: a load case never reaches them (the pedestrian
+  stands at y = 0), but the offset impactor cases 2 and 4 do (README of reference_data/gv);
+  ``sliver_tie=False`` leaves those nodes free (the interface strip then rests on the end stop only).
 * end stops: *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE_ID per region, interface part (SSID) against
   compaction part (MSID), SOFT = 2, VDC = ``end_stop_vdc``; ``end_stop_strain``: MST (the compaction
   side's contact thickness) = 2 ((1 - strain) OF - TH/2), so the stop engages at that foam strain.
@@ -101,6 +104,7 @@ RUN_DEFAULTS = {
     "foam_single_layer": True,
     "foam_form": 1,
     "sliver_ratio": 0.5,
+    "sliver_tie": True,
     "end_stop_strain": None,
     "end_stop_vdc": 20.0,
 }
@@ -136,6 +140,7 @@ def vehicle_deck(
     speed: float = 0.0,
     foam_form: int = RUN_DEFAULTS["foam_form"],
     sliver_ratio: float | None = RUN_DEFAULTS["sliver_ratio"],
+    sliver_tie: bool = RUN_DEFAULTS["sliver_tie"],
     end_stop_strain: float | None = RUN_DEFAULTS["end_stop_strain"],
     end_stop_vdc: float = RUN_DEFAULTS["end_stop_vdc"],
 ) -> Deck:
@@ -238,7 +243,7 @@ def vehicle_deck(
     for i in mesh.rigid_bodies["vehicle"]:
         if part_id(mesh, i) != skel:
             deck.add("CONSTRAINED_RIGID_BODIES", pidl=skel, pidc=part_id(mesh, i))
-    if sliver.any():
+    if sliver.any() and sliver_tie:
         tied = np.unique(mesh.hexes[sliver])
         deck.add_node_set(NSET_SLIVER, NODE_ID0 + 1 + tied, title="GV sliver foam columns (tied to the body)")
         deck.add("CONSTRAINED_EXTRA_NODES_SET", pid=skel, nsid=NSET_SLIVER)
