@@ -10,7 +10,9 @@ from pedcert.vehicles.impactor import (
     first_contact,
     force_deflection,
     impactor_cases,
+    loading_drop,
     travel_direction,
+    unloading_excess,
     write_force_deflection_csv,
 )
 
@@ -112,6 +114,24 @@ def test_force_deflection_split_and_dissipation(tmp_path):
     write_force_deflection_csv(fd, out, "FCR case 3")
     lines = out.read_text().splitlines()
     assert lines[0] == "# FCR case 3" and "phase,deflection_mm,force_kN" in lines
+
+
+def test_curve_shape_checks():
+    """A linear spring loads monotonically (drop 0) and an elastic unloading retraces it (excess 0); a
+    stiffer unloading spring lies below (excess < 0); a loading curve 4, 8, 5, 9 kN falls 3 kN below its
+    running maximum before its peak; and an unloading curve 1 kN above loading is caught."""
+    m, v0, k = 5.95, 11.11, 0.05
+    t, d, acc, _ = _spring_history(k, k, m, v0)
+    e = np.array([-1.0, 0.0, 0.0])
+    fd = force_deflection(t, d[:, None] * e, acc[:, None] * e, e, m)
+    assert fd.loading_drop == pytest.approx(0.0, abs=1e-9)
+    assert fd.unloading_excess == pytest.approx(0.0, abs=1e-3)
+    t, d, acc, _ = _spring_history(k, 20 * k, m, v0)
+    stiff = force_deflection(t, d[:, None] * e, acc[:, None] * e, e, m)
+    assert stiff.loading_drop == pytest.approx(0.0, abs=1e-9) and stiff.unloading_excess <= 1e-9
+    load = np.array([[0.0, 4.0], [2.5, 8.0], [5.0, 5.0], [7.5, 9.0], [10.0, 2.0]])
+    assert loading_drop(load) == pytest.approx(3.0)
+    assert unloading_excess(load, np.array([[7.5, 10.0], [2.5, 3.0]])) == pytest.approx(1.0)
 
 
 def test_force_deflection_rejects_bad_history():

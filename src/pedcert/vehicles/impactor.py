@@ -140,6 +140,35 @@ class ForceDeflection:
     def dissipated_fraction(self) -> float:
         return 1.0 - self.work_unloading / self.work_loading if self.work_loading > 0 else float("nan")
 
+    @property
+    def loading_drop(self) -> float:
+        """Largest fall (kN) of the resampled loading force below its running maximum before the peak:
+        0 when the loading curve rises monotonically to its peak (the thesis 2.5.2 shape)."""
+        return loading_drop(self.loading)
+
+    @property
+    def unloading_excess(self) -> float:
+        """Largest amount (kN) by which the unloading curve lies above the loading curve at the same
+        deflection: <= 0 when unloading returns below loading everywhere."""
+        return unloading_excess(self.loading, self.unloading)
+
+
+def loading_drop(loading: np.ndarray) -> float:
+    """See :attr:`ForceDeflection.loading_drop`; ``loading`` (k, 2) deflection mm, force kN."""
+    f = np.asarray(loading, float)[:, 1]
+    if len(f) == 0:
+        return float("nan")
+    k = int(np.argmax(f))
+    return float((np.maximum.accumulate(f[: k + 1]) - f[: k + 1]).max())
+
+
+def unloading_excess(loading: np.ndarray, unloading: np.ndarray) -> float:
+    """See :attr:`ForceDeflection.unloading_excess`; both (k, 2) deflection mm, force kN."""
+    load, unload = np.asarray(loading, float), np.asarray(unloading, float)
+    if len(load) < 2 or len(unload) == 0:
+        return float("nan")
+    return float((unload[:, 1] - np.interp(unload[:, 0], load[:, 0], load[:, 1])).max())
+
 
 def _resample(defl: np.ndarray, force: np.ndarray, step: float, decreasing: bool) -> np.ndarray:
     if len(defl) < 2:
