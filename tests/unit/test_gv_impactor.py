@@ -152,3 +152,15 @@ def test_write_case_results(tmp_path):
     fd = write_case_results(case, t, x, a, tmp_path)
     assert fd.max_deflection == pytest.approx(dmax, rel=1e-6)
     assert (tmp_path / "FCR_case3_fd.csv").is_file() and (tmp_path / "FCR_case3_fd.png").stat().st_size > 5000
+
+
+def test_negative_part_hourglass_energy_is_flagged():
+    """A part whose hourglass energy falls below -1 % of E0 (here -5 J of 367 J) is named; -1 J is not."""
+    from pedcert.commands.gv import _negative_hourglass
+
+    channels = {
+        "part_0_hourglass": np.array([0.0, 2.0, -1.0]),
+        "part_1_hourglass": np.array([0.0, -5.0, -4.0]),
+    }
+    assert _negative_hourglass(channels, [7001, 7002], 367.2) == "7002: -5.0 J"
+    assert _negative_hourglass({"part_0_hourglass": np.zeros(3)}, [7001], 367.2) == ""

@@ -306,6 +306,9 @@ def _run_impactor_cases(
         hg = float(hist.channels["energy_hourglass"].max()) / e0
         # thesis 2.2.5 quality criterion: hourglass energy below 10 % of the total energy
         flag = "" if hg < 0.10 else "  hourglass > 10 %: fails the quality criterion"
+        neg = _negative_hourglass(hist.channels, im.report.part_ids, e0)
+        if neg:
+            flag += f"  negative part hourglass energy ({neg}): energy released, see README"
         typer.echo(
             f"  {cid:2d} {hist.status:9s} {hist.steps:7d} {wall:7.1f} {fd.max_deflection:11.1f} "
             f"{fd.peak_force:9.2f} {fd.work_loading:8.1f} {fd.dissipated_fraction:7.3f} {hg:8.3f} "
@@ -325,6 +328,19 @@ def _run_impactor_cases(
     if failed:
         typer.echo(f"error: {failed} case(s) did not finish", err=True)
         raise typer.Exit(EXIT_CASE_FAILED)
+
+
+def _negative_hourglass(channels: dict, part_ids, e0: float, floor: float = 0.01) -> str:
+    """Parts whose hourglass energy fell below -floor * E0 at some time, as 'pid: min J, ...'.
+
+    A stiffness-form hourglass stores non-negative energy; a negative part total is energy the
+    control released (the kernel's rate form scales with the foam's current tangent modulus)."""
+    low = []
+    for k, pid in enumerate(part_ids):
+        ch = channels.get(f"part_{k}_hourglass")
+        if ch is not None and float(ch.min()) < -floor * e0:
+            low.append(f"{pid}: {float(ch.min()):.1f} J")
+    return ", ".join(low)
 
 
 def _parse_cases(spec: str) -> list[int]:
