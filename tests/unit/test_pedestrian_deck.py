@@ -95,8 +95,7 @@ def test_deck_sensors_sets_joints_and_curves(model, deck):
         if seg.has_flesh:
             rows = deck.node_rows(deck.shell_nodes[deck.shell_pid == SKIN_PART_BASE + seg.part_id].ravel())
             assert deck.node_xyz[rows] == pytest.approx(seg.nodes[seg.quads.ravel()], abs=1e-3)
-            skin = deck.materials[deck.parts[SKIN_PART_BASE + seg.part_id].mid]
-            assert skin.keyword.startswith("MAT_ELASTIC")
+            assert deck.materials[deck.parts[SKIN_PART_BASE + seg.part_id].mid].keyword.startswith("MAT_NULL")
     assert len(deck.joints) == len(deck.joint_stiffness) == len(model.joints)
     for k, j in enumerate(model.joints, start=1):
         c = deck.curves[JOINT_CURVE_BASE + 10 * k + 1]  # e1 (flexion) moment curve

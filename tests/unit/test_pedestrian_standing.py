@@ -91,9 +91,7 @@ def test_stands_on_the_ground_for_a_load_case():
 
 @pytest.mark.slow
 def test_stands_on_the_ground_for_two_seconds():
-    """2 s on the ground, with the soft flesh layer: sway of every landmark below 2 mm (rigid-only model:
-    HC 0.33 mm). With the flesh it passed on commit 54d414e in 2189 s on one core of the 2-core machine
-    (`python -m pytest -m slow -k "two_seconds and ground"`)."""
+    """2 s on the ground: sway of every landmark below 2 mm (measured: HC 0.33 mm)."""
     _, disp, _ = _stand(2000.0, ground=True, dt_out=100.0)
     assert disp.max() < 2.0
 

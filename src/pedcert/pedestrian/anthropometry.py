@@ -109,33 +109,6 @@ def load_builder_parameters(path: Path | None = None) -> dict:
 
 
 @dataclass(frozen=True)
-class SkinLayer:
-    """The skin shells over the flesh (builder TOML [skin]): *MAT_ELASTIC membrane, the contact surface."""
-
-    thickness: float  # mm
-    modulus: float  # MPa
-    poisson: float
-    density: float  # kg/mm^3
-
-
-def load_skin(path: Path | None = None) -> SkinLayer:
-    """[skin] of the builder TOML: thickness and modulus > 0, Poisson ratio in [0, 0.5), density > 0."""
-    path = path or reference_file(*BUILDER_AM50)
-    sec = load_builder_parameters(path).get("skin")
-    if not isinstance(sec, dict):
-        raise TableError(f"{path}: section [skin] missing")
-    vals = {}
-    for key in ("thickness", "modulus", "poisson", "density"):
-        v = sec.get(key)
-        if not (isinstance(v, int | float) and math.isfinite(v)):
-            raise TableError(f"{path}: [skin] {key} must be a finite number, got {v!r}")
-        vals[key] = float(v)
-    if min(vals["thickness"], vals["modulus"], vals["density"]) <= 0.0 or not 0.0 <= vals["poisson"] < 0.5:
-        raise TableError(f"{path}: [skin] needs thickness, modulus, density > 0, poisson in [0, 0.5): {vals}")
-    return SkinLayer(**vals)
-
-
-@dataclass(frozen=True)
 class JointParameters:
     name: str
     parent: str

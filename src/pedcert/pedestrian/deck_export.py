@@ -18,9 +18,8 @@ Mapping (mm, ms, kg; kN, GPa, kN*mm = N*m):
   the soft-tissue table's loading curve, nominal stress GPa vs strain, *DEFINE_CURVE FLESH_CURVE_BASE + part
   id; HU from the table, E = the curve's first slope). The rigid part's *PART_INERTIA is the de Leva segment
   minus the flesh's skin-node masses (pedcert.pedestrian.flesh). The contact surface is a skin part
-  (id SKIN_PART_BASE + part id) of *MAT_ELASTIC membrane shells (builder TOML [skin]) on the flesh's outer
-  nodes: a part set of the flesh solids would hold their bone-side faces too (inward-facing solid faces
-  behind the skin);
+  (id SKIN_PART_BASE + part id) of *MAT_NULL shells on the flesh's outer nodes: a part set of the flesh
+  solids would hold their bone-side faces too (inward-facing solid faces behind the skin);
 * part sets HEAD, ARMS, LEGS, STRUCK_LEG as *SET_PART_LIST_TITLE: the parts that touch the vehicle (the skin
   part of a segment with flesh, else its rigid part); CONTACT: all of those (the load case's pedestrian
   contact side, pedcert.loadcase.pedestrian_input).
@@ -37,7 +36,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from pedcert.pedestrian.anthropometry import load_skin
 from pedcert.pedestrian.model import PedestrianModel
 
 NODE_BASE = 10000  # bone shell nodes / shells of part p: p * NODE_BASE + 1 ...
@@ -45,8 +43,10 @@ SKIN_OFFSET = 5000  # skin nodes / flesh solids of part p: p * NODE_BASE + SKIN_
 FLESH_PART_BASE = 100  # flesh part (and its foam material) of segment part p: FLESH_PART_BASE + p
 FLESH_CURVE_BASE = 1000  # the flesh loading curve of segment part p: FLESH_CURVE_BASE + p
 SKIN_SHELL_OFFSET = 2000  # skin shells of part p: p * NODE_BASE + SKIN_SHELL_OFFSET + 1 ...
-SKIN_PART_BASE = 200  # skin (*MAT_ELASTIC shells on the flesh's outer nodes, the contact surface): 200 + p
-SKIN_MID = 2  # the one skin material (builder TOML [skin])
+SKIN_PART_BASE = 200  # skin (*MAT_NULL shells on the flesh's outer nodes, the contact surface): 200 + p
+SKIN_THICKNESS = 0.1  # mm, skin shell thickness (contact offset t/2 = 0.05 mm); assumption
+SKIN_DENSITY = 1.0e-9  # kg/mm^3; assumption: a massless carrier (0.1 g over the body)
+SKIN_MID = 2  # the one *MAT_NULL
 CONTACT_SET_ID = 5  # part set CONTACT: the skin parts and the rigid parts without flesh
 FLESH_ELFORM = 2  # fully integrated 2x2x2 (kernel foam form 2): resists a crushed corner, see README
 JOINT_NODE_BASE = 200000  # joint j: nodes 200000 + 10 j + 1 (parent), + 2 (child), + 3, + 4 (axes)
@@ -202,10 +202,9 @@ def pedestrian_deck(model: PedestrianModel):
     d.add("SECTION_SHELL", secid=1, t1=1.0, t2=1.0, t3=1.0, t4=1.0)
     d.add("MAT_RIGID", mid=1, ro=RIGID_DENSITY, e=RIGID_MODULUS, pr=0.3)
     d.add("SECTION_SOLID", secid=2, elform=FLESH_ELFORM)
-    skin = load_skin()
-    t = skin.thickness
+    t = SKIN_THICKNESS
     d.add("SECTION_SHELL", secid=3, t1=t, t2=t, t3=t, t4=t)
-    d.add("MAT_ELASTIC", mid=SKIN_MID, ro=skin.density, e=skin.modulus * 1e-3, pr=skin.poisson)  # GPa
+    d.add("MAT_NULL", mid=SKIN_MID, ro=SKIN_DENSITY)
     names = _landmark_names(model)
     for k, name in enumerate(names, start=1):
         pos = model.sensors[name].position if name in model.sensors else model.landmarks[name]

@@ -59,14 +59,11 @@ def pedestrian_blocks(model: PedestrianModel, *, fixed_segments: tuple[str, ...]
     from pedcert.fe.curve import Curve
     from pedcert.fe.hexas import HexaBlock
     from pedcert.fe.joints import Joint, Joints
-    from pedcert.fe.materials import Elastic, MaterialTable, Part, Rigid
+    from pedcert.fe.materials import MaterialTable, Null, Part, Rigid
     from pedcert.fe.rigid import DOFS, RigidBodies, RigidBody
     from pedcert.fe.shells import ShellBlock
     from pedcert.pedestrian import deck_export as dx
-    from pedcert.pedestrian.anthropometry import load_skin
     from pedcert.solve.compile import curve_slope, stop_angles
-
-    skin = load_skin()
 
     unknown = set(fixed_segments) - set(model.segments)
     if unknown:
@@ -121,12 +118,12 @@ def pedestrian_blocks(model: PedestrianModel, *, fixed_segments: tuple[str, ...]
             both = np.concatenate([bone_rows[name], shell_rows[name]])
             hconn.append(both[seg.hexas])
             hpart.append(np.full(len(seg.quads), f, np.int64))
-            sk = len(table.parts)  # the skin: membrane shells on the skin nodes, the contact surface
-            table.materials.append(Elastic(rho=skin.density, E=skin.modulus * 1e-3, nu=skin.poisson))
+            sk = len(table.parts)  # the skin: null shells on the skin nodes, the contact surface
+            table.materials.append(Null(rho=dx.SKIN_DENSITY))
             table.parts.append(Part(material=sk, shell_nip=2))
             conn.append(shell_rows[name][seg.quads])
             part.append(np.full(len(seg.quads), sk, np.int64))
-            thick.append(np.full(len(seg.quads), skin.thickness))
+            thick.append(np.full(len(seg.quads), dx.SKIN_THICKNESS))
     # deck order: per segment its bone shells, then its skin shells
     shells = ShellBlock(np.concatenate(conn), np.concatenate(part), np.concatenate(thick))
     hexas = HexaBlock(
