@@ -87,9 +87,10 @@ def test_foam_depth_is_table_b6_offset(meshes, layered, shape):
 
 @pytest.mark.parametrize("shape", SHAPES)
 def test_wrapping_walls_have_rows_through_the_depth(meshes, shape):
-    """Each wrapping wall spans OF in foam_layers(OF, h) rows whatever the foam's layer count: a wall
-    one bilinear shell tall has no buckling mode and crushed edge-on as a strut (FCR case 8). Its depth
-    edges (node 1 -> 4) are OF / rows long, and its inner rows are nodes of no hexahedron."""
+    """Each side wall spans OF in foam_layers(OF, h) rows whatever the foam's layer count: a wall one
+    bilinear shell tall has no buckling mode and crushed edge-on as a strut (FCR case 8). Its depth
+    edges (node 1 -> 4) are OF / rows long, and its inner rows are nodes of no hexahedron. The front and
+    rear walls follow the foam (one row with the default single-layer foam)."""
     m, b6 = meshes[shape], load_b6()
     in_foam = np.zeros(len(m.nodes), bool)
     in_foam[m.hexes.ravel()] = True
@@ -98,13 +99,14 @@ def test_wrapping_walls_have_rows_through_the_depth(meshes, shape):
         if not part.layer.startswith("wrap_"):
             continue
         depth = b6[part.region].offset(shape)
-        rows = foam_layers(depth, m.element_size)
+        rows = foam_layers(depth, m.element_size) if part.layer == "wrap_side" else 1
         q = m.shells[m.shell_part == i]
         edge = np.linalg.norm(m.nodes[q[:, 3]] - m.nodes[q[:, 0]], axis=1)
         np.testing.assert_allclose(edge, depth / rows, rtol=1e-9, err_msg=part.name)
         assert rows == 1 or (~in_foam[q.ravel()]).any(), part.name
         n_walls += 1
     assert n_walls >= 4  # B-6: spoiler RTH/FTH, bonnet lead RTH, bonnet FTH/STH
+    assert any(p.layer == "wrap_side" for p in m.parts)
 
 
 def test_interface_normals_point_out_of_the_foam(fcr_default):

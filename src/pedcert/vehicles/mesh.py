@@ -12,8 +12,8 @@ Fig. B-1 is missing from the text; the layer stack pedcert builds from the descr
                                     FTH), rear (Tr side, RTH) and lateral (STH) faces, where B-6
                                     gives a thickness (pedcert reading of "wrapping front / rear /
                                     side interface layer": the block ends along the contour, as
-                                    the curve ends are named Ld / Tr); ceil(OF / h) rows through
-                                    the depth, so that a thin wall can buckle
+                                    the curve ends are named Ld / Tr); the side walls have
+                                    ceil(OF / h) rows through the depth, so that they can buckle
   compaction layer                  rigid shells on the back face of the foam, the end stop (the
                                     kernel's contact with the interface layer makes it one)
   skeleton                          rigid bulkhead carrying the remaining mass (pedcert_assumptions)
@@ -344,12 +344,14 @@ def build_mesh(
                     hexes.append(lo + hi)
                     hexa_part.append(fp)
                 quad(fn(r, j, nl), fn(r, j + 1, nl), fn(r + 1, j + 1, nl), fn(r + 1, j, nl), cp)
-        # Wrapping layers on the block's faces where table B-6 gives a thickness. They get
-        # ceil(OF / h) rows through the depth whatever the foam's layer count: a wall one element
-        # tall cannot buckle (bilinear shells), so a 0.4 mm steel side wall loaded edge-on acted
-        # as a strut (FCR case 8: 29.7 mm deflection at h 40, 101.7 mm with the wall removed).
-        # Rows between the faces are the wall's own nodes where the foam has fewer layers.
-        nw = foam_layers(depth, h)
+        # Wrapping layers on the block's faces where table B-6 gives a thickness. The lateral (side)
+        # walls get ceil(OF / h) rows through the depth whatever the foam's layer count: a wall one
+        # element tall cannot buckle (bilinear shells), so the bonnet's 0.4 mm steel side wall, loaded
+        # edge-on by the offset impactor, acted as a strut (FCR case 8: 29.7 mm deflection at h 40,
+        # 101.7 mm with the wall removed). Rows between the faces are the wall's own nodes. The front
+        # and rear walls keep the foam's layer count: with rows there too, the load cases' vehicle
+        # changed where the pedestrian strikes it and FCR50's flesh inverted at 79.7 ms instead of
+        # after the head impact (pedcert issue 5 note); the side walls lie beyond the pedestrian.
         for layer_name, th, faces in (
             ("wrap_front", m.FTH, "front"),
             ("wrap_rear", m.RTH, "rear"),
@@ -366,6 +368,7 @@ def build_mesh(
                 thickness=th,
                 rigid=False,
             )
+            nw = foam_layers(depth, h) if faces == "side" else nl
             for k in range(nw):
                 if faces in ("front", "rear"):
                     r = r0 if faces == "front" else r1

@@ -16,8 +16,8 @@ from pedcert.vehicles.mesh import VehicleMesh
 
 def collapse_foam_layers(mesh: VehicleMesh) -> VehicleMesh:
     """The mesh with every foam column (the stacked hexahedra from the interface layer to the
-    compaction layer) merged into ONE hexahedron, unused nodes dropped. The wrapping shells keep
-    their ceil(OF / h) rows (their inner nodes are then the wall's own).
+    compaction layer) merged into ONE hexahedron, the front and rear wrapping shells likewise, unused
+    nodes dropped. The side walls keep their ceil(OF / h) rows (mesh.py: a one-row wall cannot buckle).
 
     Why: the kernel's foam (table B-6 reading) has no lock-up at full densification, so with
     several layers through the depth the layer next to a rigid leg crushes to zero volume
@@ -46,8 +46,27 @@ def collapse_foam_layers(mesh: VehicleMesh) -> VehicleMesh:
             cur = nxt
         new_hex.append(h[:4] + cur[4:])
         new_hpart.append(hpart[e])
-    # Wrapping shells keep their rows through the depth (mesh.py: a one-row wall cannot buckle).
-    sh = np.asarray(mesh.shells, dtype=np.int64)
+    # Front/rear wrapping shells (a, b, c, d): a-b at one layer, d-c at the next; chain d-c to the
+    # next a-b. The side walls keep their rows.
+    shells = [list(map(int, q)) for q in mesh.shells]
+    spart = [int(p) for p in mesh.shell_part]
+    wrap = {i for i, p in enumerate(mesh.parts) if p.layer in ("wrap_front", "wrap_rear")}
+    w_bottom = {(spart[k], q[0], q[1]): k for k, q in enumerate(shells) if spart[k] in wrap}
+    w_top = {(spart[k], q[3], q[2]) for k, q in enumerate(shells) if spart[k] in wrap}
+    new_sh, new_spart = [], []
+    for k, q in enumerate(shells):
+        if spart[k] not in wrap:
+            new_sh.append(q)
+            new_spart.append(spart[k])
+            continue
+        if (spart[k], q[0], q[1]) in w_top:
+            continue
+        cur = q
+        while (spart[k], cur[3], cur[2]) in w_bottom:
+            cur = shells[w_bottom[(spart[k], cur[3], cur[2])]]
+        new_sh.append([q[0], q[1], cur[2], cur[3]])
+        new_spart.append(spart[k])
+    sh = np.array(new_sh, dtype=np.int64)
     hx = np.array(new_hex, dtype=np.int64)
     used = np.unique(np.concatenate([hx.ravel(), sh.ravel()]))
     remap = -np.ones(len(mesh.nodes), dtype=np.int64)
@@ -56,7 +75,7 @@ def collapse_foam_layers(mesh: VehicleMesh) -> VehicleMesh:
         mesh,
         nodes=np.asarray(mesh.nodes)[used],
         shells=remap[sh],
-        shell_part=np.asarray(mesh.shell_part, dtype=np.int64),
+        shell_part=np.array(new_spart, dtype=np.int64),
         hexes=remap[hx],
         hexa_part=np.array(new_hpart, dtype=np.int64),
     )
