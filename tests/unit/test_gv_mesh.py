@@ -86,12 +86,16 @@ def test_foam_depth_is_table_b6_offset(meshes, layered, shape):
 
 
 @pytest.mark.parametrize("shape", SHAPES)
-def test_wrapping_walls_have_rows_through_the_depth(meshes, shape):
+def test_side_walls_can_have_rows_through_the_depth(shape):
     """Each side wall spans OF in foam_layers(OF, h) rows whatever the foam's layer count: a wall one
     bilinear shell tall has no buckling mode and crushed edge-on as a strut (FCR case 8). Its depth
     edges (node 1 -> 4) are OF / rows long, and its inner rows are nodes of no hexahedron. The front and
-    rear walls follow the foam (one row with the default single-layer foam)."""
-    m, b6 = meshes[shape], load_b6()
+    rear walls follow the foam (one row with the default single-layer foam). Without side_wall_rows
+    (the default) every wall has one row."""
+    m, b6 = build_mesh(shape, 40.0, side_wall_rows=True), load_b6()
+    default = build_mesh(shape, 40.0)
+    walls = [i for i, p in enumerate(default.parts) if p.layer.startswith("wrap_")]
+    assert (np.isin(default.shell_part, walls)).sum() < (np.isin(m.shell_part, walls)).sum()
     in_foam = np.zeros(len(m.nodes), bool)
     in_foam[m.hexes.ravel()] = True
     n_walls = 0

@@ -131,6 +131,9 @@ def export(
     free_slivers: Annotated[
         bool, typer.Option("--free-slivers", help="Sliver columns' nodes free (not tied to the body).")
     ] = False,
+    side_wall_rows: Annotated[
+        bool, typer.Option("--side-wall-rows", help="Side walls in ceil(OF/h) rows (so they can buckle).")
+    ] = False,
 ) -> None:
     """Write the vehicle as an LS-DYNA keyword deck: the model pedcert runs.
 
@@ -161,6 +164,7 @@ def export(
             foam_form=foam_form,
             sliver_ratio=sliver_ratio or None,
             sliver_tie=not free_slivers,
+            side_wall_rows=side_wall_rows or None,
         ),
     )
     typer.echo(summary)
@@ -191,6 +195,9 @@ def impactor(
         typer.Option(
             "--free-slivers", help="Sliver columns' nodes free (default: tied to the body, as in runs)."
         ),
+    ] = False,
+    side_wall_rows: Annotated[
+        bool, typer.Option("--side-wall-rows", help="Side walls in ceil(OF/h) rows (so they can buckle).")
     ] = False,
 ) -> None:
     """The rigid-cylinder load cases of table 5: set-up, run, force-deflection CSV and plot.
@@ -227,7 +234,9 @@ def impactor(
             err=True,
         )
         raise typer.Exit(EXIT_CASE_FAILED)
-    _run_impactor_cases(shape, ids, out, h, t_end, 2 if sri else 1, threads, write_decks, not free_slivers)
+    _run_impactor_cases(
+        shape, ids, out, h, t_end, 2 if sri else 1, threads, write_decks, not free_slivers, side_wall_rows
+    )
 
 
 def _run_impactor_cases(
@@ -240,6 +249,7 @@ def _run_impactor_cases(
     threads: int,
     decks: Path | None = None,
     sliver_tie: bool = True,
+    side_wall_rows: bool = False,
 ) -> None:
     import time
 
@@ -249,7 +259,7 @@ def _run_impactor_cases(
     from pedcert.vehicles.impactor import write_case_results
     from pedcert.vehicles.plot import force_deflection_figure, save
 
-    mesh = run_mesh(shape, h)
+    mesh = run_mesh(shape, h, side_wall_rows=side_wall_rows or None)
     for folder in (out, decks):
         if folder is None:
             continue
@@ -261,6 +271,7 @@ def _run_impactor_cases(
     typer.echo(
         f"mesh h = {mesh.element_size:g} mm (single-layer foam), foam hexa form {hexa_form}, "
         f"sliver columns {'tied to the body' if sliver_tie else 'free'}, "
+        f"side walls {'in rows' if side_wall_rows else 'one row'}, "
         f"t_end {t_end:g} ms -> {out}" + (f"; decks in {decks}" if decks is not None else "")
     )
     typer.echo(

@@ -294,9 +294,15 @@ def _without_hexes(mesh: VehicleMesh, keep: np.ndarray) -> VehicleMesh:
     return replace(mesh, hexes=mesh.hexes[keep], hexa_part=mesh.hexa_part[keep])
 
 
-def run_mesh(shape: str, element_size: float | None = None, foam_single_layer: bool = True) -> VehicleMesh:
-    """The mesh a run uses: built, then (default) one foam hexahedron through the depth."""
-    mesh = build_mesh(shape, element_size)
+def run_mesh(
+    shape: str,
+    element_size: float | None = None,
+    foam_single_layer: bool = True,
+    side_wall_rows: bool | None = None,
+) -> VehicleMesh:
+    """The mesh a run uses: built, then (default) one foam hexahedron through the depth.
+    ``side_wall_rows``: see :func:`pedcert.vehicles.mesh.build_mesh` (None: the assumptions' default)."""
+    mesh = build_mesh(shape, element_size, side_wall_rows=side_wall_rows)
     return collapse_foam_layers(mesh) if foam_single_layer else mesh
 
 
@@ -307,11 +313,12 @@ def write_deck(
     *,
     speed: float = 0.0,
     foam_single_layer: bool = RUN_DEFAULTS["foam_single_layer"],
+    side_wall_rows: bool | None = None,
     **options,
 ) -> str:
     """Build `shape` with the run options (``RUN_DEFAULTS`` unless given), write it to `path`; returns a
     one-line summary."""
-    mesh = run_mesh(shape, element_size, foam_single_layer)
+    mesh = run_mesh(shape, element_size, foam_single_layer, side_wall_rows)
     deck = vehicle_deck(mesh, speed=speed, **options)
     _write(deck, path)
     from pedcert.deck.inspect import inspect_deck
