@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
+from pedcert.vehicles.export import run_mesh
 from pedcert.vehicles.materials import mass_budget, part_masses, vehicle_materials
 from pedcert.vehicles.mesh import _hex_jacobians, build_mesh, foam_layers, shell_areas, shell_normals
 from pedcert.vehicles.tables import REGIONS, load_b1, load_b6
@@ -86,14 +87,13 @@ def test_foam_depth_is_table_b6_offset(meshes, layered, shape):
 
 
 @pytest.mark.parametrize("shape", SHAPES)
-def test_side_walls_can_have_rows_through_the_depth(shape):
-    """Each side wall spans OF in foam_layers(OF, h) rows whatever the foam's layer count: a wall one
-    bilinear shell tall has no buckling mode and crushed edge-on as a strut (FCR case 8). Its depth
-    edges (node 1 -> 4) are OF / rows long, and its inner rows are nodes of no hexahedron. The front and
-    rear walls follow the foam (one row with the default single-layer foam). Without side_wall_rows
-    (the default) every wall has one row."""
-    m, b6 = build_mesh(shape, 40.0, side_wall_rows=True), load_b6()
-    default = build_mesh(shape, 40.0)
+def test_wrapping_walls_can_have_rows_through_the_depth(shape):
+    """With wall_rows each wrapping wall spans OF in foam_layers(OF, h) rows whatever the foam's layer
+    count (a wall one bilinear shell tall has no buckling mode and crushed edge-on as a strut: FCR cases
+    1, 3, 8); its depth edges (node 1 -> 4) are OF / rows long and its inner rows are nodes of no
+    hexahedron, also in the run mesh (the foam collapse keeps them). Without (the default) one row."""
+    m, b6 = run_mesh(shape, 40.0, wall_rows=True), load_b6()
+    default = run_mesh(shape, 40.0)
     walls = [i for i, p in enumerate(default.parts) if p.layer.startswith("wrap_")]
     assert (np.isin(default.shell_part, walls)).sum() < (np.isin(m.shell_part, walls)).sum()
     in_foam = np.zeros(len(m.nodes), bool)
@@ -103,14 +103,13 @@ def test_side_walls_can_have_rows_through_the_depth(shape):
         if not part.layer.startswith("wrap_"):
             continue
         depth = b6[part.region].offset(shape)
-        rows = foam_layers(depth, m.element_size) if part.layer == "wrap_side" else 1
+        rows = foam_layers(depth, m.element_size)
         q = m.shells[m.shell_part == i]
         edge = np.linalg.norm(m.nodes[q[:, 3]] - m.nodes[q[:, 0]], axis=1)
         np.testing.assert_allclose(edge, depth / rows, rtol=1e-9, err_msg=part.name)
         assert rows == 1 or (~in_foam[q.ravel()]).any(), part.name
         n_walls += 1
     assert n_walls >= 4  # B-6: spoiler RTH/FTH, bonnet lead RTH, bonnet FTH/STH
-    assert any(p.layer == "wrap_side" for p in m.parts)
 
 
 def test_interface_normals_point_out_of_the_foam(fcr_default):

@@ -131,8 +131,8 @@ def export(
     free_slivers: Annotated[
         bool, typer.Option("--free-slivers", help="Sliver columns' nodes free (not tied to the body).")
     ] = False,
-    side_wall_rows: Annotated[
-        bool, typer.Option("--side-wall-rows", help="Side walls in ceil(OF/h) rows (so they can buckle).")
+    wall_rows: Annotated[
+        bool, typer.Option("--wall-rows", help="Wrapping walls in ceil(OF/h) rows (so they can buckle).")
     ] = False,
 ) -> None:
     """Write the vehicle as an LS-DYNA keyword deck: the model pedcert runs.
@@ -164,7 +164,7 @@ def export(
             foam_form=foam_form,
             sliver_ratio=sliver_ratio or None,
             sliver_tie=not free_slivers,
-            side_wall_rows=side_wall_rows or None,
+            wall_rows=wall_rows or None,
         ),
     )
     typer.echo(summary)
@@ -196,8 +196,8 @@ def impactor(
             "--free-slivers", help="Sliver columns' nodes free (default: tied to the body, as in runs)."
         ),
     ] = False,
-    side_wall_rows: Annotated[
-        bool, typer.Option("--side-wall-rows", help="Side walls in ceil(OF/h) rows (so they can buckle).")
+    wall_rows: Annotated[
+        bool, typer.Option("--wall-rows", help="Wrapping walls in ceil(OF/h) rows (so they can buckle).")
     ] = False,
 ) -> None:
     """The rigid-cylinder load cases of table 5: set-up, run, force-deflection CSV and plot.
@@ -235,7 +235,7 @@ def impactor(
         )
         raise typer.Exit(EXIT_CASE_FAILED)
     _run_impactor_cases(
-        shape, ids, out, h, t_end, 2 if sri else 1, threads, write_decks, not free_slivers, side_wall_rows
+        shape, ids, out, h, t_end, 2 if sri else 1, threads, write_decks, not free_slivers, wall_rows
     )
 
 
@@ -249,7 +249,7 @@ def _run_impactor_cases(
     threads: int,
     decks: Path | None = None,
     sliver_tie: bool = True,
-    side_wall_rows: bool = False,
+    wall_rows: bool = False,
 ) -> None:
     import time
 
@@ -259,7 +259,7 @@ def _run_impactor_cases(
     from pedcert.vehicles.impactor import write_case_results
     from pedcert.vehicles.plot import force_deflection_figure, save
 
-    mesh = run_mesh(shape, h, side_wall_rows=side_wall_rows or None)
+    mesh = run_mesh(shape, h, wall_rows=wall_rows or None)
     for folder in (out, decks):
         if folder is None:
             continue
@@ -271,7 +271,7 @@ def _run_impactor_cases(
     typer.echo(
         f"mesh h = {mesh.element_size:g} mm (single-layer foam), foam hexa form {hexa_form}, "
         f"sliver columns {'tied to the body' if sliver_tie else 'free'}, "
-        f"side walls {'in rows' if side_wall_rows else 'one row'}, "
+        f"wrapping walls {'in rows' if wall_rows else 'one row'}, "
         f"t_end {t_end:g} ms -> {out}" + (f"; decks in {decks}" if decks is not None else "")
     )
     typer.echo(

@@ -68,7 +68,7 @@ from pedcert.deck import write_deck as _write
 from pedcert.vehicles.materials import FoamMaterial, PlasticMaterial, RigidMaterial, vehicle_materials
 from pedcert.vehicles.mesh import VehicleMesh, build_mesh
 from pedcert.vehicles.mesh_ops import collapse_foam_layers, sliver_columns
-from pedcert.vehicles.tables import REGIONS, load_b6
+from pedcert.vehicles.tables import REGIONS, load_assumptions, load_b6
 
 #: Id bands (module docstring). Node and element ids: base + 1 + row; the others: base + 1 + index.
 NODE_ID0 = 5_000_000
@@ -298,12 +298,13 @@ def run_mesh(
     shape: str,
     element_size: float | None = None,
     foam_single_layer: bool = True,
-    side_wall_rows: bool | None = None,
+    wall_rows: bool | None = None,
 ) -> VehicleMesh:
     """The mesh a run uses: built, then (default) one foam hexahedron through the depth.
-    ``side_wall_rows``: see :func:`pedcert.vehicles.mesh.build_mesh` (None: the assumptions' default)."""
-    mesh = build_mesh(shape, element_size, side_wall_rows=side_wall_rows)
-    return collapse_foam_layers(mesh) if foam_single_layer else mesh
+    ``wall_rows``: see :func:`pedcert.vehicles.mesh.build_mesh` (None: the assumptions' default)."""
+    mesh = build_mesh(shape, element_size, wall_rows=wall_rows)
+    rows = wall_rows if wall_rows is not None else bool(load_assumptions()["mesh"].get("wall_rows", False))
+    return collapse_foam_layers(mesh, merge_walls=not rows) if foam_single_layer else mesh
 
 
 def write_deck(
@@ -313,12 +314,12 @@ def write_deck(
     *,
     speed: float = 0.0,
     foam_single_layer: bool = RUN_DEFAULTS["foam_single_layer"],
-    side_wall_rows: bool | None = None,
+    wall_rows: bool | None = None,
     **options,
 ) -> str:
     """Build `shape` with the run options (``RUN_DEFAULTS`` unless given), write it to `path`; returns a
     one-line summary."""
-    mesh = run_mesh(shape, element_size, foam_single_layer, side_wall_rows)
+    mesh = run_mesh(shape, element_size, foam_single_layer, wall_rows)
     deck = vehicle_deck(mesh, speed=speed, **options)
     _write(deck, path)
     from pedcert.deck.inspect import inspect_deck

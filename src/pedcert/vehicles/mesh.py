@@ -12,8 +12,8 @@ Fig. B-1 is missing from the text; the layer stack pedcert builds from the descr
                                     FTH), rear (Tr side, RTH) and lateral (STH) faces, where B-6
                                     gives a thickness (pedcert reading of "wrapping front / rear /
                                     side interface layer": the block ends along the contour, as
-                                    the curve ends are named Ld / Tr); optionally the side walls
-                                    in ceil(OF / h) rows, so that they can buckle
+                                    the curve ends are named Ld / Tr); optionally in ceil(OF / h)
+                                    rows through the depth, so that they can buckle
   compaction layer                  rigid shells on the back face of the foam, the end stop (the
                                     kernel's contact with the interface layer makes it one)
   skeleton                          rigid bulkhead carrying the remaining mass (pedcert_assumptions)
@@ -216,14 +216,14 @@ def build_mesh(
     element_size: float | None = None,
     geo: VehicleGeometry | None = None,
     through_depth: int | None = None,
-    side_wall_rows: bool | None = None,
+    wall_rows: bool | None = None,
 ) -> VehicleMesh:
     """The layered mesh of `shape` with edge length about `element_size` mm (default: assumptions).
 
     through_depth: foam hexahedra through the depth OF; 0 = as many as the element size asks
     (`foam_layers`); None = pedcert_assumptions.toml [mesh] foam_through_depth.
-    side_wall_rows: side walls in ceil(OF / h) rows (a one-row wall cannot buckle); None = the
-    assumptions' [mesh] side_wall_rows.
+    wall_rows: wrapping walls in ceil(OF / h) rows (a one-row wall cannot buckle); None = the
+    assumptions' [mesh] wall_rows.
     """
     shape = shape.upper()
     geo = geo or build_geometry(shape)
@@ -233,8 +233,8 @@ def build_mesh(
         raise ValueError(f"element size {h} mm outside [2, 200] mm")
     if through_depth is None:
         through_depth = int(assume["mesh"].get("foam_through_depth", 0))
-    if side_wall_rows is None:
-        side_wall_rows = bool(assume["mesh"].get("side_wall_rows", False))
+    if wall_rows is None:
+        wall_rows = bool(assume["mesh"].get("wall_rows", False))
     if through_depth < 0:
         raise ValueError(f"foam elements through the depth must be >= 0, got {through_depth}")
     sigma = float(assume["mesh"]["direction_smoothing_mm"])
@@ -350,9 +350,9 @@ def build_mesh(
                     hexa_part.append(fp)
                 quad(fn(r, j, nl), fn(r, j + 1, nl), fn(r + 1, j + 1, nl), fn(r + 1, j, nl), cp)
         # Wrapping layers on the block's faces where table B-6 gives a thickness, in the foam's
-        # layers; with side_wall_rows the lateral (side) walls get ceil(OF / h) rows whatever the
-        # foam's layer count (a wall one element tall cannot buckle; pedcert_assumptions.toml).
-        # Rows between the faces are then the wall's own nodes.
+        # layers; with wall_rows in ceil(OF / h) rows whatever the foam's layer count (a wall one
+        # element tall cannot buckle; pedcert_assumptions.toml). Rows between the faces are then the
+        # wall's own nodes.
         for layer_name, th, faces in (
             ("wrap_front", m.FTH, "front"),
             ("wrap_rear", m.RTH, "rear"),
@@ -369,7 +369,7 @@ def build_mesh(
                 thickness=th,
                 rigid=False,
             )
-            nw = foam_layers(depth, h) if faces == "side" and side_wall_rows else nl
+            nw = foam_layers(depth, h) if wall_rows else nl
             for k in range(nw):
                 if faces in ("front", "rear"):
                     r = r0 if faces == "front" else r1

@@ -14,10 +14,10 @@ import numpy as np
 from pedcert.vehicles.mesh import VehicleMesh
 
 
-def collapse_foam_layers(mesh: VehicleMesh) -> VehicleMesh:
+def collapse_foam_layers(mesh: VehicleMesh, merge_walls: bool = True) -> VehicleMesh:
     """The mesh with every foam column (the stacked hexahedra from the interface layer to the
-    compaction layer) merged into ONE hexahedron, the front and rear wrapping shells likewise, unused
-    nodes dropped. The side walls keep their ceil(OF / h) rows (mesh.py: a one-row wall cannot buckle).
+    compaction layer) merged into ONE hexahedron, the wrapping shells likewise (``merge_walls``; False
+    keeps their rows: mesh.py wall_rows), unused nodes dropped.
 
     Why: the kernel's foam (table B-6 reading) has no lock-up at full densification, so with
     several layers through the depth the layer next to a rigid leg crushes to zero volume
@@ -46,11 +46,10 @@ def collapse_foam_layers(mesh: VehicleMesh) -> VehicleMesh:
             cur = nxt
         new_hex.append(h[:4] + cur[4:])
         new_hpart.append(hpart[e])
-    # Front/rear wrapping shells (a, b, c, d): a-b at one layer, d-c at the next; chain d-c to the
-    # next a-b. The side walls keep their rows.
+    # Wrapping shells (a, b, c, d): a-b at one layer, d-c at the next; chain d-c to the next a-b.
     shells = [list(map(int, q)) for q in mesh.shells]
     spart = [int(p) for p in mesh.shell_part]
-    wrap = {i for i, p in enumerate(mesh.parts) if p.layer in ("wrap_front", "wrap_rear")}
+    wrap = {i for i, p in enumerate(mesh.parts) if p.layer.startswith("wrap_")} if merge_walls else set()
     w_bottom = {(spart[k], q[0], q[1]): k for k, q in enumerate(shells) if spart[k] in wrap}
     w_top = {(spart[k], q[3], q[2]) for k, q in enumerate(shells) if spart[k] in wrap}
     new_sh, new_spart = [], []
