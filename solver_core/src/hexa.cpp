@@ -205,6 +205,16 @@ void hexa_init(const Model& m, State& s) {
   HexaState& h = s.hexa;
   const int64_t ne = hm.n;
   h.skip.assign(ne, 0);
+  h.eroded.assign(ne, 0);
+  h.n_eroded = 0;
+  h.mass_eroded = 0.0;
+  h.col_eroded = -1;
+  for (int64_t p = 0; p < mm.npart; ++p)
+    if (mm.part_erode[p]) {
+      h.col_eroded = s.rec.add("hexa_eroded");
+      s.rec.add("hexa_eroded_mass");
+      break;
+    }
   h.ip_ptr.assign(ne + 1, 0);
   for (int64_t e = 0; e < ne; ++e) {
     const int64_t p = hm.elem_part[e];
@@ -430,9 +440,20 @@ void hexa_forces(const Model& m, State& s) {
     // Stable step with the viscosity: l / (Q + sqrt(Q^2 + c^2)) (= l / c without it).
     h.elem_dt[e] = len / (qv + std::sqrt(qv * qv + c * c));
   }
-  // Serial: failure check, energies and mass scaling in element order; then the node gather.
+  // Serial: failure check (delete or abort), energies and mass scaling in element order; then the
+  // node gather. A deleted element stays in the gather with a zero force buffer; its nodal mass is
+  // kept, so momentum is conserved (LS-DYNA removes it; the difference is reported as mass).
   for (int64_t e = 0; e < ne; ++e)
     if (h.bad[e]) {
+      if (mm.part_erode[hm.elem_part[e]]) {
+        h.skip[e] = h.eroded[e] = 1;
+        h.bad[e] = 0;  // skipped from now on: never re-checked
+        for (int k = 0; k < 24; ++k) h.fbuf[24 * e + k] = 0.0;
+        h.dw_int[e] = h.dw_hg[e] = 0.0;
+        ++h.n_eroded;
+        h.mass_eroded += h.mass[e];
+        continue;
+      }
       std::ostringstream o;
       o << "hexa element " << e << " of part " << hm.elem_part[e] << " has a non-positive volume or Jacobian";
       throw KernelError(o.str());
@@ -461,6 +482,11 @@ void hexa_forces(const Model& m, State& s) {
 
 double hexa_stable_dt(const Model& m, const State& s) { return m.hexa.n ? s.hexa.dt_min : INF; }
 
-void hexa_record(const Model&, State&) {}
+void hexa_record(const Model&, State& s) {
+  const HexaState& h = s.hexa;
+  if (h.col_eroded < 0) return;
+  s.rec.row[h.col_eroded] = double(h.n_eroded);
+  s.rec.row[h.col_eroded + 1] = h.mass_eroded;
+}
 
 }  // namespace pedcert

@@ -75,6 +75,8 @@ void material_load(const FieldMap& f, Model& m) {
   if (mm.part_shell_nip.empty()) mm.part_shell_nip.assign(np, 2);
   mm.part_hexa_form = take_i64(f, "part_hexa_form", {np}, false);
   if (mm.part_hexa_form.empty()) mm.part_hexa_form.assign(np, 1);
+  mm.part_erode = take_i64(f, "part_erode", {np}, false);
+  if (mm.part_erode.empty()) mm.part_erode.assign(np, 0);
   for (int64_t p = 0; p < np; ++p) {
     const std::string who = "part " + std::to_string(p);
     require(mm.part_hg_coef[p] >= 0.0 && mm.part_hg_coef[p] <= 1.0, "part_hourglass_coef",
@@ -82,6 +84,7 @@ void material_load(const FieldMap& f, Model& m) {
     require(mm.part_shell_nip[p] >= 1 && mm.part_shell_nip[p] <= 5, "part_shell_nip", who + " needs 1..5 points");
     require(mm.part_hexa_form[p] == 1 || mm.part_hexa_form[p] == 2, "part_hexa_form",
             who + " needs 1 (one-point) or 2 (selective-reduced)");
+    require(mm.part_erode[p] == 0 || mm.part_erode[p] == 1, "part_erode", who + " needs 0 or 1");
   }
 }
 

@@ -59,6 +59,23 @@ def test_materials_map_to_the_kernel_laws(tmp_path):
         compile_deck(d)
 
 
+def test_control_solid_psfail_marks_the_parts_of_its_set_for_erosion():
+    """*CONTROL_SOLID PSFAIL = part set: those parts' solids are deleted when inverted (Part.erode); no
+    PSFAIL, no erosion; an undefined set is refused with its line."""
+    d = _base_deck()
+    d.add("MAT_ELASTIC", mid=1, ro=1e-6, e=1.0, pr=0.3)
+    d.add_part(1, "p", secid=1, mid=1)
+    assert not _stage(compile_deck(d)[0], "MaterialTable").parts[0].erode
+    d.add_part_set(7, [1])
+    d.add("CONTROL_SOLID", psfail=7)
+    table = _stage(compile_deck(d)[0], "MaterialTable")
+    assert table.parts[0].erode and table.fields(None)["part_erode"].tolist() == [1]
+    d.setup[-1].values.update(psfail=8)
+    with pytest.raises(DeckError, match=r"PSFAIL: part set 8 is not defined") as e:
+        compile_deck(d)
+    assert "CONTROL_SOLID" in str(e.value)
+
+
 def test_gv_deck_foam_and_rigid_skeleton_compile_to_table_b6():
     """The GV export (MAT_057 with the B-6 loading curve, HU = 1 - AB) comes back as the
     kernel's foam with the same loading curve and AB; the rigid parts merge into one body."""

@@ -45,6 +45,8 @@ struct MaterialModel {
   std::vector<double> part_hg_coef;    // (np,) hourglass coefficient (0.1 default, like QH)
   std::vector<int64_t> part_shell_nip; // (np,) through-thickness Gauss points of shells, 1..5 (2 default)
   std::vector<int64_t> part_hexa_form; // (np,) 1 = one-point + FB hourglass, 2 = selective-reduced 2x2x2
+  std::vector<int64_t> part_erode;     // (np,) 1 = delete a solid of this part whose volume or Jacobian
+                                       // turns non-positive (LS-DYNA *CONTROL_SOLID PSFAIL), 0 = abort
 
   int64_t mat_of_part(int64_t p) const { return part_material[p]; }
   int64_t type_of_part(int64_t p) const { return type[part_material[p]]; }

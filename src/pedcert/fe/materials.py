@@ -119,12 +119,16 @@ class Part:
 
     hexa_form: 1 one-point + Flanagan–Belytschko hourglass, 2 selective-reduced 2x2x2.
     shell_nip: Gauss points through the shell thickness (1..5; 1 has no bending stiffness).
+    erode: a solid whose volume or Jacobian turns non-positive is deleted (its force zero, its nodal mass
+    kept; channels ``hexa_eroded`` and ``hexa_eroded_mass``) instead of stopping the run as unstable
+    (LS-DYNA *CONTROL_SOLID PSFAIL).
     """
 
     material: int
     hourglass_coef: float = 0.1
     shell_nip: int = 2
     hexa_form: int = 1
+    erode: bool = False
 
 
 @dataclass
@@ -158,4 +162,5 @@ class MaterialTable:
             "part_hourglass_coef": np.array([p.hourglass_coef for p in self.parts], dtype=np.float64),
             "part_shell_nip": np.array([p.shell_nip for p in self.parts], dtype=np.int64),
             "part_hexa_form": np.array([p.hexa_form for p in self.parts], dtype=np.int64),
+            "part_erode": np.array([int(p.erode) for p in self.parts], dtype=np.int64),
         }

@@ -8,7 +8,8 @@ maximum step; without it the kernel default 1e-3 ms), *CONTROL_CONTACT
 (SOFT 0/2, FS, FD, DC, VDC, SFS=SFM, SST/MST as the
 side's shell contact thickness, part / part-set / segment-set sides),
 *RIGIDWALL_PLANAR[_ID], *CONTROL_BULK_VISCOSITY (TYPE 1: solids; without it LS-DYNA's defaults
-Q1 = 1.5, Q2 = 0.06, as in the kernel),
+Q1 = 1.5, Q2 = 0.06, as in the kernel), *CONTROL_SOLID PSFAIL (the set's solids are deleted when
+their volume or Jacobian turns non-positive; their nodal mass stays, channels hexa_eroded[_mass]),
 *INITIAL_VELOCITY, *INITIAL_VELOCITY_GENERATION, *INITIAL_VELOCITY_RIGID_BODY, *LOAD_BODY_X/Y/Z
 (constant curves), *BOUNDARY_SPC_NODE/_SET, *BOUNDARY_PRESCRIBED_MOTION_RIGID (zero velocity:
 the DOF is held), *DATABASE_NODOUT/RCFORC/GLSTAT/MATSUM (one common DT = the sampling interval).
@@ -29,12 +30,14 @@ Mappings (pedcert choices, stated so a reader of the deck knows what ran):
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from pedcert.deck import DeckError, Record
 from pedcert.fe.contact import DEFAULT_SCALE, ContactBlock, ForceGroup, Interface, Surface
+from pedcert.fe.materials import MaterialTable
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import DOFS, RigidBodies
 from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
@@ -207,6 +210,19 @@ class _Setup:
             if q1 < 0 or q2 < 0:
                 raise err(rec, f"Q1={q1:g}, Q2={q2:g}: the coefficients must be >= 0")
             self.control["bulk_q1"], self.control["bulk_q2"] = q1, q2
+        elif k == "CONTROL_SOLID":
+            require_default(rec, {"esort": 0, "fmatrx": 0, "icoh": 0, "tet13k": 0})
+            psfail = int(rec.get("psfail", 0))
+            if psfail:
+                s = self.deck.psets.get(psfail)
+                if s is None:
+                    raise err(rec, f"PSFAIL: part set {psfail} is not defined")
+                table = next(st for st in self.model.stages if isinstance(st, MaterialTable))
+                for pid in (int(p) for p in s.ids):
+                    if pid not in self.c.part_row:
+                        raise err(rec, f"PSFAIL: part {pid} of part set {psfail} is not defined")
+                    row = self.c.part_row[pid]
+                    table.parts[row] = dataclasses.replace(table.parts[row], erode=True)
         elif k == "CONTACT_FORCE_TRANSDUCER_PENALTY":
             self.transducers.append(rec)
         elif k == "RIGIDWALL_PLANAR":
