@@ -19104,6 +19104,11 @@ CONTACT
          5        .0        .0        .0        .0      MECH
        201       202       203       204       205       206       207       208
        209       210       211       212       213        14        15
+*SET_PART_LIST_TITLE
+FLESH
+         6        .0        .0        .0        .0      MECH
+       101       102       103       104       105       106       107       108
+       109       110       111       112       113
 *DEFINE_COORDINATE_NODES_TITLE
 upper_neck axes
          1    200011    200013    200014         0         X
@@ -19451,4 +19456,6 @@ ankle_l
     300020                                                                   USl
     300021                                                                   HEr
     300022                                                                   HEl
+*CONTROL_SOLID
+         0         0         4         1         6        .0         0         0
 *END

@@ -136,3 +136,20 @@ def test_load_case_contact_side_is_the_skin(model):
     ids = load_pedestrian().part_ids
     assert ids == sorted(contact_part_id(s) for s in model.segments.values())
     assert not {FLESH_PART_BASE + s.part_id for s in model.segments.values()} & set(ids)
+
+
+def test_flesh_parts_are_deleted_when_inverted(deck, model):
+    """Part set FLESH holds every flesh part and *CONTROL_SOLID PSFAIL names it, so the compiled model
+    deletes an inverted flesh solid (Part.erode) instead of stopping; rigid and skin parts do not erode."""
+    from pedcert.pedestrian.deck_export import FLESH_SET_ID
+    from pedcert.solve import compile_deck
+
+    flesh = {FLESH_PART_BASE + s.part_id for s in model.segments.values() if s.has_flesh}
+    assert set(int(p) for p in deck.psets[FLESH_SET_ID].ids) == flesh and len(flesh) == 13
+    (solid,) = [r for r in deck.setup if r.keyword.startswith("CONTROL_SOLID")]
+    assert int(solid["psfail"]) == FLESH_SET_ID
+    own = read_deck(reference_file(*DECK))  # not the shared fixture: a termination is added
+    own.add("CONTROL_TERMINATION", endtim=1.0)
+    compiled, rep = compile_deck(own)
+    table = next(s for s in compiled.stages if type(s).__name__ == "MaterialTable")
+    assert {rep.part_ids[k] for k, p in enumerate(table.parts) if p.erode} == flesh

@@ -138,6 +138,13 @@ def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None,
         time_base="raw",
     )
     notes: list[str] = []
+    if "hexa_eroded" in ch and float(ch["hexa_eroded"][-1]) > 0:
+        # *CONTROL_SOLID PSFAIL: inverted solids were deleted instead of stopping the run
+        k = int(np.argmax(np.asarray(ch["hexa_eroded"]) > 0))
+        notes.append(
+            f"{int(ch['hexa_eroded'][-1])} solid(s) deleted (*CONTROL_SOLID PSFAIL), "
+            f"{1e3 * float(ch['hexa_eroded_mass'][-1]):.1f} g, the first by t = {t[k]:.1f} ms"
+        )
     c_ms = criteria.first_nonzero(t, forces[C_GROUP], threshold)
     h_ms = criteria.first_nonzero(t, forces[H_GROUP], threshold)
     if h.status == "unstable":

@@ -48,6 +48,7 @@ SKIN_THICKNESS = 0.1  # mm, skin shell thickness (contact offset t/2 = 0.05 mm);
 SKIN_DENSITY = 1.0e-9  # kg/mm^3; assumption: a massless carrier (0.1 g over the body)
 SKIN_MID = 2  # the one *MAT_NULL
 CONTACT_SET_ID = 5  # part set CONTACT: the skin parts and the rigid parts without flesh
+FLESH_SET_ID = 6  # part set FLESH: the flesh parts, *CONTROL_SOLID PSFAIL (inverted flesh is deleted)
 FLESH_ELFORM = 2  # fully integrated 2x2x2 (kernel foam form 2): resists a crushed corner, see README
 JOINT_NODE_BASE = 200000  # joint j: nodes 200000 + 10 j + 1 (parent), + 2 (child), + 3, + 4 (axes)
 LANDMARK_NODE_BASE = 300000
@@ -298,6 +299,12 @@ def pedestrian_deck(model: PedestrianModel):
     for name, segs in model.part_sets.items():
         d.add_part_set(PART_SET_IDS[name], [contact_part_id(model.segments[s]) for s in segs], title=name)
     d.add_part_set(CONTACT_SET_ID, [contact_part_id(s) for s in model.segments.values()], title="CONTACT")
+    flesh = [FLESH_PART_BASE + s.part_id for s in model.segments.values() if s.has_flesh]
+    if flesh:
+        # Contact friction can drag a skin node over its flesh until the solid inverts (FCR50, 4.6 ms
+        # after the head impact): delete it and go on, as HBM decks do, instead of losing the case.
+        d.add_part_set(FLESH_SET_ID, flesh, title="FLESH")
+        d.add("CONTROL_SOLID", psfail=FLESH_SET_ID)
     return d
 
 

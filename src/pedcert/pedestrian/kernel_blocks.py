@@ -113,7 +113,7 @@ def pedestrian_blocks(model: PedestrianModel, *, fixed_segments: tuple[str, ...]
         if seg.has_flesh:
             f = len(table.parts)
             table.materials.append(dx.deck_foam(seg, model.flesh[seg.surface]))
-            table.parts.append(Part(material=f, hexa_form=dx.FLESH_ELFORM))
+            table.parts.append(Part(material=f, hexa_form=dx.FLESH_ELFORM, erode=True))  # deck: PSFAIL
             flesh_parts[name] = f
             both = np.concatenate([bone_rows[name], shell_rows[name]])
             hconn.append(both[seg.hexas])
