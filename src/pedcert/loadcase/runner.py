@@ -98,10 +98,12 @@ def run_case(job: CaseJob) -> CaseOutcome:
     }
     path = case_file(job.out_dir, job.case)
     write_results(ResultSet({job.case: res}, {"case": job.case}), path)
+    # a finished case that deleted solids says so on its line (the note is also in the provenance)
+    deleted = [n for n in notes if "deleted (*CONTROL_SOLID PSFAIL)" in n]
     return CaseOutcome(
         job.case,
         res.status,
-        res.message,
+        res.message or "; ".join(deleted),
         path,
         res.c_ms,
         res.h_ms,
