@@ -92,8 +92,8 @@ def test_stands_on_the_ground_for_a_load_case():
 @pytest.mark.slow
 def test_stands_on_the_ground_for_two_seconds():
     """2 s on the ground: sway of every landmark below 2 mm (measured: HC 0.33 mm)."""
-    _, disp, _ = _stand(2000.0, ground=True, dt_out=100.0)
-    assert disp.max() < 2.0
+    _, disp, names = _stand(2000.0, ground=True, dt_out=100.0)
+    assert disp.max() < 2.0, dict(zip(names, disp.max(axis=0).round(3), strict=True))
 
 
 @pytest.mark.slow
