@@ -205,7 +205,6 @@ void hexa_init(const Model& m, State& s) {
   HexaState& h = s.hexa;
   const int64_t ne = hm.n;
   h.skip.assign(ne, 0);
-  h.eroded.assign(ne, 0);
   h.n_eroded = 0;
   h.mass_eroded = 0.0;
   h.col_eroded = -1;
@@ -446,7 +445,7 @@ void hexa_forces(const Model& m, State& s) {
   for (int64_t e = 0; e < ne; ++e)
     if (h.bad[e]) {
       if (mm.part_erode[hm.elem_part[e]]) {
-        h.skip[e] = h.eroded[e] = 1;
+        h.skip[e] = 1;
         h.bad[e] = 0;  // skipped from now on: never re-checked
         for (int k = 0; k < 24; ++k) h.fbuf[24 * e + k] = 0.0;
         h.dw_int[e] = h.dw_hg[e] = 0.0;

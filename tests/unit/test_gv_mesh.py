@@ -203,3 +203,13 @@ def test_mesh_is_deterministic():
     for name in ("nodes", "shells", "shell_part", "hexes", "hexa_part"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     assert a.parts == b.parts
+
+
+def test_wall_rows_default_comes_from_the_assumptions():
+    """None reads [mesh] wall_rows of pedcert_assumptions.toml (false: one row, as the load cases ran);
+    an explicit value wins either way."""
+    from pedcert.vehicles.mesh import resolve_wall_rows
+    from pedcert.vehicles.tables import load_assumptions
+
+    assert resolve_wall_rows(None) is bool(load_assumptions()["mesh"]["wall_rows"]) is False
+    assert resolve_wall_rows(True) is True and resolve_wall_rows(False) is False

@@ -39,8 +39,7 @@ struct HexaState {
   std::vector<double> fbuf;        // (ne, 8, 3) kN, internal + hourglass nodal forces
   std::vector<double> dw_int, dw_hg;  // (ne,) J, energy increments of the last step
   std::vector<char> bad;           // (ne,) 1 = non-positive volume / Jacobian this step
-  std::vector<char> eroded;        // (ne,) 1 = deleted (part_erode): no force, no step limit
-  int64_t n_eroded = 0;            // elements deleted so far
+  int64_t n_eroded = 0;            // elements deleted so far (part_erode; skip = 1 from then on)
   double mass_eroded = 0.0;        // kg, their physical mass (kept at the nodes: momentum conserved)
   int64_t col_eroded = -1;         // recorder columns: hexa_eroded, hexa_eroded_mass (-1: none)
   Gather gather;

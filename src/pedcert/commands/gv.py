@@ -132,8 +132,12 @@ def export(
         bool, typer.Option("--free-slivers", help="Sliver columns' nodes free (not tied to the body).")
     ] = False,
     wall_rows: Annotated[
-        bool, typer.Option("--wall-rows", help="Wrapping walls in ceil(OF/h) rows (so they can buckle).")
-    ] = False,
+        bool | None,
+        typer.Option(
+            "--wall-rows/--one-row-walls",
+            help="Wrapping walls in ceil(OF/h) rows (so they can buckle) or one row (default: assumptions).",
+        ),
+    ] = None,
 ) -> None:
     """Write the vehicle as an LS-DYNA keyword deck: the model pedcert runs.
 
@@ -164,7 +168,7 @@ def export(
             foam_form=foam_form,
             sliver_ratio=sliver_ratio or None,
             sliver_tie=not free_slivers,
-            wall_rows=wall_rows or None,
+            wall_rows=wall_rows,
         ),
     )
     typer.echo(summary)
@@ -197,8 +201,12 @@ def impactor(
         ),
     ] = False,
     wall_rows: Annotated[
-        bool, typer.Option("--wall-rows", help="Wrapping walls in ceil(OF/h) rows (so they can buckle).")
-    ] = False,
+        bool | None,
+        typer.Option(
+            "--wall-rows/--one-row-walls",
+            help="Wrapping walls in ceil(OF/h) rows (so they can buckle) or one row (default: assumptions).",
+        ),
+    ] = None,
 ) -> None:
     """The rigid-cylinder load cases of table 5: set-up, run, force-deflection CSV and plot.
 
@@ -249,7 +257,7 @@ def _run_impactor_cases(
     threads: int,
     decks: Path | None = None,
     sliver_tie: bool = True,
-    wall_rows: bool = False,
+    wall_rows: bool | None = None,
 ) -> None:
     import time
 
@@ -257,9 +265,11 @@ def _run_impactor_cases(
     from pedcert.vehicles.assembly import impactor_model, run_impactor
     from pedcert.vehicles.export import run_mesh
     from pedcert.vehicles.impactor import write_case_results
+    from pedcert.vehicles.mesh import resolve_wall_rows
     from pedcert.vehicles.plot import force_deflection_figure, save
 
-    mesh = run_mesh(shape, h, wall_rows=wall_rows or None)
+    wall_rows = resolve_wall_rows(wall_rows)
+    mesh = run_mesh(shape, h, wall_rows=wall_rows)
     for folder in (out, decks):
         if folder is None:
             continue

@@ -25,6 +25,9 @@ from pedcert.results.case import FORCE_GROUPS, CaseResult
 from pedcert.simulate import KernelHistory
 from pedcert.units import G_PROTOCOL
 
+#: Marker of the note a case with deleted solids carries (the run prints it on the case line).
+DELETED_SOLIDS_NOTE = "solid(s) deleted (*CONTROL_SOLID PSFAIL)"
+
 EXTRA_FORCES = (C_GROUP,)
 ENERGY_CHANNELS = {
     "kinetic": "energy_kinetic",
@@ -142,7 +145,7 @@ def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None,
         # *CONTROL_SOLID PSFAIL: inverted solids were deleted instead of stopping the run
         k = int(np.argmax(np.asarray(ch["hexa_eroded"]) > 0))
         notes.append(
-            f"{int(ch['hexa_eroded'][-1])} solid(s) deleted (*CONTROL_SOLID PSFAIL), "
+            f"{int(ch['hexa_eroded'][-1])} {DELETED_SOLIDS_NOTE}, "
             f"{1e3 * float(ch['hexa_eroded_mass'][-1]):.1f} g, the first by t = {t[k]:.1f} ms"
         )
     c_ms = criteria.first_nonzero(t, forces[C_GROUP], threshold)

@@ -43,7 +43,7 @@ def case_file(out_dir: Path, case: str) -> Path:
 def run_case(job: CaseJob) -> CaseOutcome:
     """Build, run and write one case; never raises for a kernel failure (the outcome says it)."""
     from pedcert.loadcase.assemble import assemble_case, prepare_decks
-    from pedcert.loadcase.outputs import case_result
+    from pedcert.loadcase.outputs import DELETED_SOLIDS_NOTE, case_result
     from pedcert.loadcase.pedestrian_input import load_pedestrian
     from pedcert.loadcases import select_cases
     from pedcert.results.case import ResultSet
@@ -99,7 +99,7 @@ def run_case(job: CaseJob) -> CaseOutcome:
     path = case_file(job.out_dir, job.case)
     write_results(ResultSet({job.case: res}, {"case": job.case}), path)
     # a finished case that deleted solids says so on its line (the note is also in the provenance)
-    deleted = [n for n in notes if "deleted (*CONTROL_SOLID PSFAIL)" in n]
+    deleted = [n for n in notes if DELETED_SOLIDS_NOTE in n]
     return CaseOutcome(
         job.case,
         res.status,

@@ -1,10 +1,12 @@
 """A generic vehicle as an LS-DYNA keyword deck: THE vehicle model of every pedcert run (DESIGN.md §9).
 
-``vehicle_deck(mesh, speed=, foam_form=, sliver_ratio=, end_stop_strain=, end_stop_vdc=)`` writes the
-vehicle with every run option as a standard keyword; :func:`pedcert.vehicles.kernel_blocks.vehicle_blocks`
-and the impactor cases compile this deck (:func:`pedcert.solve.compile_deck`), so a written deck solved
-later is the model that ran, bit for bit (tests/unit/test_vehicle_one_road.py). The single-layer foam
-(:func:`pedcert.vehicles.mesh_ops.collapse_foam_layers`) is a mesh operation applied before.
+``vehicle_deck(mesh, speed=, foam_form=, sliver_ratio=, sliver_tie=, end_stop_strain=, end_stop_vdc=)``
+writes the vehicle with every run option as a standard keyword;
+:func:`pedcert.vehicles.kernel_blocks.vehicle_blocks` and the impactor cases compile this deck
+(:func:`pedcert.solve.compile_deck`), so a written deck solved later is the model that ran, bit for bit
+(tests/unit/test_vehicle_one_road.py). The single-layer foam
+(:func:`pedcert.vehicles.mesh_ops.collapse_foam_layers`) and the wall rows (``run_mesh(wall_rows=)``)
+are mesh operations applied before.
 
 Id bands (the deck is *INCLUDEd next to the reference pedestrian, whose ids are nodes and elements
 10001-300022, parts 1-15, curves 1001-2146, sets 1-4, joints 1-14, and a load-case master deck, which
@@ -66,9 +68,9 @@ import numpy as np
 from pedcert.deck import Deck
 from pedcert.deck import write_deck as _write
 from pedcert.vehicles.materials import FoamMaterial, PlasticMaterial, RigidMaterial, vehicle_materials
-from pedcert.vehicles.mesh import VehicleMesh, build_mesh
+from pedcert.vehicles.mesh import VehicleMesh, build_mesh, resolve_wall_rows
 from pedcert.vehicles.mesh_ops import collapse_foam_layers, sliver_columns
-from pedcert.vehicles.tables import REGIONS, load_assumptions, load_b6
+from pedcert.vehicles.tables import REGIONS, load_b6
 
 #: Id bands (module docstring). Node and element ids: base + 1 + row; the others: base + 1 + index.
 NODE_ID0 = 5_000_000
@@ -302,8 +304,8 @@ def run_mesh(
 ) -> VehicleMesh:
     """The mesh a run uses: built, then (default) one foam hexahedron through the depth.
     ``wall_rows``: see :func:`pedcert.vehicles.mesh.build_mesh` (None: the assumptions' default)."""
-    mesh = build_mesh(shape, element_size, wall_rows=wall_rows)
-    rows = wall_rows if wall_rows is not None else bool(load_assumptions()["mesh"].get("wall_rows", False))
+    rows = resolve_wall_rows(wall_rows)
+    mesh = build_mesh(shape, element_size, wall_rows=rows)
     return collapse_foam_layers(mesh, merge_walls=not rows) if foam_single_layer else mesh
 
 

@@ -211,6 +211,13 @@ def shell_normals(nodes: np.ndarray, shells: np.ndarray) -> np.ndarray:
     return n / np.linalg.norm(n, axis=1)[:, None]
 
 
+def resolve_wall_rows(wall_rows: bool | None) -> bool:
+    """``wall_rows`` as given, or (None) the assumptions' [mesh] wall_rows."""
+    if wall_rows is None:
+        return bool(load_assumptions()["mesh"].get("wall_rows", False))
+    return bool(wall_rows)
+
+
 def build_mesh(
     shape: str,
     element_size: float | None = None,
@@ -233,8 +240,7 @@ def build_mesh(
         raise ValueError(f"element size {h} mm outside [2, 200] mm")
     if through_depth is None:
         through_depth = int(assume["mesh"].get("foam_through_depth", 0))
-    if wall_rows is None:
-        wall_rows = bool(assume["mesh"].get("wall_rows", False))
+    wall_rows = resolve_wall_rows(wall_rows)
     if through_depth < 0:
         raise ValueError(f"foam elements through the depth must be >= 0, got {through_depth}")
     sigma = float(assume["mesh"]["direction_smoothing_mm"])
