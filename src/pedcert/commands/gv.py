@@ -13,6 +13,15 @@ app = typer.Typer(help="Generic vehicles FCR, MPV, RDS, SUV (thesis appendix B).
 
 EXIT_BAD_INPUT, EXIT_CASE_FAILED = 2, 3
 
+#: gv export and gv impactor: the wrapping walls' rows (pedcert.vehicles.mesh.resolve_wall_rows).
+WallRowsOption = Annotated[
+    bool | None,
+    typer.Option(
+        "--wall-rows/--one-row-walls",
+        help="Wrapping walls in ceil(OF/h) rows (so they can buckle) or one row (default: assumptions).",
+    ),
+]
+
 
 def _shape(name: str) -> str:
     from pedcert.vehicles import SHAPES
@@ -131,13 +140,7 @@ def export(
     free_slivers: Annotated[
         bool, typer.Option("--free-slivers", help="Sliver columns' nodes free (not tied to the body).")
     ] = False,
-    wall_rows: Annotated[
-        bool | None,
-        typer.Option(
-            "--wall-rows/--one-row-walls",
-            help="Wrapping walls in ceil(OF/h) rows (so they can buckle) or one row (default: assumptions).",
-        ),
-    ] = None,
+    wall_rows: WallRowsOption = None,
 ) -> None:
     """Write the vehicle as an LS-DYNA keyword deck: the model pedcert runs.
 
@@ -200,13 +203,7 @@ def impactor(
             "--free-slivers", help="Sliver columns' nodes free (default: tied to the body, as in runs)."
         ),
     ] = False,
-    wall_rows: Annotated[
-        bool | None,
-        typer.Option(
-            "--wall-rows/--one-row-walls",
-            help="Wrapping walls in ceil(OF/h) rows (so they can buckle) or one row (default: assumptions).",
-        ),
-    ] = None,
+    wall_rows: WallRowsOption = None,
 ) -> None:
     """The rigid-cylinder load cases of table 5: set-up, run, force-deflection CSV and plot.
 
