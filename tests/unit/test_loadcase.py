@@ -119,6 +119,19 @@ def test_case_deck_is_plain_keyword_text_with_the_protocol_setup(suv50):
     assert wall["fric"] == 0.3 and wall["zh"] - wall["zt"] > 0
     ts = next(r for r in deck.setup if r.keyword == "CONTROL_TIMESTEP")
     assert -ts["dt2ms"] * ts["tssfac"] == pytest.approx(0.005)
+    # One *CONTROL_SOLID for the model (pedestrian and vehicle decks carry none): PSFAIL on the union of
+    # the pedestrian's FLESH set and the vehicle's foam parts.
+    solid = [r for r in deck.setup if r.keyword == "CONTROL_SOLID"]
+    assert len(solid) == 1
+    assert (
+        "*CONTROL_SOLID" not in cd.pedestrian.read_text() and "*CONTROL_SOLID" not in cd.vehicle.read_text()
+    )
+    erode = {int(p) for p in deck.psets[int(solid[0]["psfail"])].ids}
+    by = deck.part_sets_by_title()
+    flesh = {int(p) for p in by["FLESH"].ids}
+    foam = {int(p) for p in by["GV_FOAM"].ids}
+    assert flesh and foam and erode == flesh | foam
+    assert all("foam" in deck.parts[p].title for p in foam)
 
 
 @pytest.fixture(scope="module")

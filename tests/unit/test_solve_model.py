@@ -74,6 +74,10 @@ def test_control_solid_psfail_marks_the_parts_of_its_set_for_erosion():
     with pytest.raises(DeckError, match=r"PSFAIL: part set 8 is not defined") as e:
         compile_deck(d)
     assert "CONTROL_SOLID" in str(e.value)
+    d.setup[-1].values.update(psfail=7)
+    d.add("CONTROL_SOLID", psfail=7)  # a second one: LS-DYNA would keep one, silently
+    with pytest.raises(DeckError, match=r"a second \*CONTROL_SOLID \(the first is at "):
+        compile_deck(d)
 
 
 def test_gv_deck_foam_and_rigid_skeleton_compile_to_table_b6():
@@ -100,6 +104,9 @@ def test_gv_deck_foam_and_rigid_skeleton_compile_to_table_b6():
             assert m.rho == ref.rho
             seen += 1
     assert seen >= 5
+    # *CONTROL_SOLID PSFAIL = GV_FOAM: every foam part, and only those, deletes its inverted solids
+    erode = {pid for row, pid in enumerate(rep.part_ids) if table.parts[row].erode}
+    assert erode == {pid for row, pid in enumerate(rep.part_ids) if isinstance(table.materials[row], Foam)}
     assert len(rep.body_parts) == 1 and len(rep.body_parts[0]) > 1
     assert len(rep.contact_ids) == len(mesh.contacts)
 

@@ -135,6 +135,11 @@ def run(
         "deck": ped.source,
         "deck_sha256": ped.sha256,
         "deck_overridden": json.dumps(ped.overridden),
+        "deck_control_solid": json.dumps(
+            None
+            if ped.control_solid is None
+            else [ped.control_solid.file, ped.control_solid.line, len(ped.psfail_parts)]
+        ),
         "deck_missing_sensors": json.dumps(ped.missing_sensors),
         "decks": str(deck_dir),
         "rule_set": "tb024-v1-am50",

@@ -25,6 +25,9 @@ then solves exactly that deck (read, compiled by :func:`pedcert.solve.compile_de
   force groups              *CONTACT_FORCE_TRANSDUCER_PENALTY_ID 9101-9109, titled with the
                             harmonised group names (HBM_GV, HEAD_GV, ..., LEGS_BUMPER for C)
   step and mass scaling     *CONTROL_TIMESTEP TSSFAC, DT2MS < 0, LCTM (constant curve 9002)
+  deleted solids            *CONTROL_SOLID PSFAIL = part set 9004: the vehicle's foam (GV_FOAM) and
+                            the parts of the pedestrian deck's own PSFAIL set (a model has one
+                            *CONTROL_SOLID; the pedestrian's other fields are kept)
   end and outputs           *CONTROL_TERMINATION, *DATABASE_NODOUT/RCFORC/GLSTAT/MATSUM at 0.1 ms
   ========================  ===================================================================
 
@@ -53,7 +56,7 @@ from pedcert.vehicles import export as VEH
 TRANSFORM_ID = 9001
 GROUND_ID = 9001  # rigid wall and its node set
 GRAVITY_CURVE, DT_MAX_CURVE = 9001, 9002
-VEHICLE_SET, PEDESTRIAN_SET, GV_ALL_SET = 9002, 9003, 9010
+VEHICLE_SET, PEDESTRIAN_SET, ERODE_SET, GV_ALL_SET = 9002, 9003, 9004, 9010
 ZONE_SET0, CONTACT_ID0, TRANSDUCER_ID0 = 9011, 9001, 9101
 
 #: Vehicle contact zones: zone -> outer-surface regions of the mesh (pedcert choice).
@@ -183,6 +186,8 @@ def master_deck_text(
     d.add_part_set(VEHICLE_SET, sorted(vdeck.parts), title="VEHICLE")
     d.add_part_set(PEDESTRIAN_SET, ped.part_ids, title="PEDESTRIAN")
     d.add_part_set(GV_ALL_SET, sorted({p for v in zones.values() for p in v}), title="GV_CONTACT")
+    erode = sorted({*ped.psfail_parts, *(int(p) for p in vdeck.psets[VEH.PSET_FOAM].ids)})
+    d.add_part_set(ERODE_SET, erode, title="ERODE_ON_INVERSION")
     zone_set = {}
     for k, (zone, pids) in enumerate(zones.items()):
         zone_set[zone] = ZONE_SET0 + k
@@ -241,6 +246,8 @@ def master_deck_text(
     tssfac = float(settings["tssfac"])
     ms = float(settings["dt_mass_scale"])
     d.add("CONTROL_TIMESTEP", tssfac=tssfac, dt2ms=-ms / tssfac if ms > 0 else 0.0, lctm=DT_MAX_CURVE)
+    own = ped.control_solid.values if ped.control_solid is not None else {}
+    d.add("CONTROL_SOLID", **{**{k: v for k, v in own.items() if v is not None}, "psfail": ERODE_SET})
     for db in ("NODOUT", "RCFORC", "GLSTAT", "MATSUM"):
         d.add(f"DATABASE_{db}", dt=float(setup["output"]["dt_ms"]))
     text = deck_text(d)
@@ -283,6 +290,7 @@ def vehicle_model(shape: str, opts: dict):
         sliver_ratio=opts["sliver_ratio"],
         end_stop_strain=opts["end_stop_strain"],
         end_stop_vdc=opts["end_stop_vdc"],
+        psfail=False,  # the master's one *CONTROL_SOLID covers the vehicle foam
     )
     return mesh, deck
 

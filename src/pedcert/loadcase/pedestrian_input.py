@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from pedcert.deck import Deck, DeckError, read_deck
+from pedcert.deck.model import Record
 from pedcert.solve.setup import base_keyword
 
 #: Setup keywords the protocol replaces (ground, gravity, initial state, termination, outputs).
@@ -38,6 +39,8 @@ OVERRIDDEN = (
     "INITIAL_VELOCITY_GENERATION",
     "INITIAL_VELOCITY_RIGID_BODY",
 )
+#: The one *CONTROL_SOLID of a model: the master joins the deck's PSFAIL parts with the vehicle foam's.
+MERGED = "CONTROL_SOLID"
 #: Part sets the load case's contacts and force groups are made of (DESIGN.md §7).
 REQUIRED_SETS = ("HEAD", "ARMS", "LEGS", "STRUCK_LEG")
 #: Sensors without which a case cannot be placed or evaluated (HC: H, HIVel, WAD; AC, KR, KL: placement).
@@ -58,6 +61,8 @@ class PedestrianInput:
     sha256: str  # of the deck file as given (master file only)
     overridden: list[tuple[str, str, int]] = field(default_factory=list)  # (keyword, file, line)
     missing_sensors: list[str] = field(default_factory=list)
+    psfail_parts: list[int] = field(default_factory=list)  # the deck's *CONTROL_SOLID PSFAIL parts
+    control_solid: Record | None = None  # that *CONTROL_SOLID (removed from deck.setup)
 
     @property
     def part_ids(self) -> list[int]:
@@ -97,6 +102,7 @@ def load_pedestrian(path: Path | None = None) -> PedestrianInput:
     deck = read_deck(path)
     overridden = [(r.keyword, r.file, r.line) for r in deck.setup if base_keyword(r) in OVERRIDDEN]
     deck.setup = [r for r in deck.setup if base_keyword(r) not in OVERRIDDEN]
+    psfail_parts, control_solid = _take_control_solid(deck)
     by = deck.part_sets_by_title()
     missing = [t for t in REQUIRED_SETS if t not in by]
     if missing:
@@ -125,6 +131,8 @@ def load_pedestrian(path: Path | None = None) -> PedestrianInput:
         hashlib.sha256(path.read_bytes()).hexdigest(),
         overridden,
         [s for s in OUTPUT_SENSORS if s not in sensors],
+        psfail_parts,
+        control_solid,
     )
     hc, ac, kr, kl = (ped.sensor_xyz(n) for n in ("HC", "AC", "KR", "KL"))
     if not hc[2] > ac[2]:
@@ -140,3 +148,31 @@ def load_pedestrian(path: Path | None = None) -> PedestrianInput:
     if not len(ped.part_ids):
         raise PedestrianDeckError(f"{path}: the deck has no shell or solid elements to contact the vehicle")
     return ped
+
+
+def _take_control_solid(deck: Deck) -> tuple[list[int], Record | None]:
+    """Remove the deck's *CONTROL_SOLID and return its PSFAIL parts and the record: a model has one
+    *CONTROL_SOLID, and the case master writes it for pedestrian and vehicle together (the record's
+    other fields as the deck set them, PSFAIL on the joined set)."""
+    recs = [r for r in deck.setup if base_keyword(r) == MERGED]
+    if not recs:
+        return [], None
+    if len(recs) > 1:
+        raise DeckError(
+            f"a second *CONTROL_SOLID (the first is at {recs[0].file}:{recs[0].line}): a model has one",
+            recs[1].file,
+            recs[1].line,
+            MERGED,
+        )
+    rec = recs[0]
+    deck.setup = [r for r in deck.setup if r is not rec]
+    sid = int(rec.get("psfail", 0) or 0)
+    if not sid:
+        return [], rec
+    pset = deck.psets.get(sid)
+    if pset is None:
+        raise DeckError(f"PSFAIL: part set {sid} is not defined", rec.file, rec.line, MERGED)
+    bad = [int(p) for p in pset.ids if int(p) not in deck.parts]
+    if bad:
+        raise DeckError(f"PSFAIL: part set {sid} names undefined part(s) {bad}", rec.file, rec.line, MERGED)
+    return sorted(int(p) for p in pset.ids), rec

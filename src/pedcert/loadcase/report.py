@@ -100,6 +100,13 @@ def write_run_report(
         lines += [f"  *{k} at {f}:{ln}" for k, f, ln in over]
     else:
         lines.append("deck settings overridden by the protocol setup: none (the deck has no such keyword)")
+    merged = json.loads(meta.get("deck_control_solid", "null"))
+    if merged:
+        f, ln, n = merged
+        lines.append(
+            f"*CONTROL_SOLID at {f}:{ln}: its PSFAIL parts ({n}) are joined with the vehicle foam in "
+            "the case decks' one *CONTROL_SOLID (part set ERODE_ON_INVERSION)"
+        )
     missing = json.loads(meta.get("deck_missing_sensors", "[]"))
     if missing:
         lines.append(f"sensors of the harmonised outputs missing in the deck: {', '.join(missing)}")

@@ -91,6 +91,7 @@ class _Setup:
         self.gravity = np.zeros(3)
         self.control: dict = {}
         self.cc: Record | None = None
+        self.control_solid: Record | None = None
         self.contacts: list[Record] = []
         self.transducers: list[Record] = []
         self.walls: list[Record] = []
@@ -211,6 +212,14 @@ class _Setup:
                 raise err(rec, f"Q1={q1:g}, Q2={q2:g}: the coefficients must be >= 0")
             self.control["bulk_q1"], self.control["bulk_q2"] = q1, q2
         elif k == "CONTROL_SOLID":
+            if self.control_solid is not None:
+                first = self.control_solid
+                raise err(
+                    rec,
+                    f"a second *CONTROL_SOLID (the first is at {first.file}:{first.line}): a model has one, "
+                    "so a PSFAIL set must hold every part whose solids may be deleted",
+                )
+            self.control_solid = rec
             require_default(rec, {"esort": 0, "fmatrx": 0, "icoh": 0, "tet13k": 0})
             psfail = int(rec.get("psfail", 0))
             if psfail:

@@ -53,7 +53,11 @@ Run option -> keyword (what the kernel does with it, ``pedcert.solve`` honours e
 * ``speed`` (mm/ms, +x; 0: none written): *INITIAL_VELOCITY_GENERATION on part set GV_DEFORMABLE
   (7409) and *INITIAL_VELOCITY_RIGID_BODY on the skeleton.
 * part sets: GV_OUTER 7401 (outer surface), GV_<REGION> 7402.. (spoiler, bumper, grill, bonnet_lead,
-  bonnet, windshield = windshield + roof), GV_DEFORMABLE 7409, GV_OUTER_DEFORMABLE 7410.
+  bonnet, windshield = windshield + roof), GV_DEFORMABLE 7409, GV_OUTER_DEFORMABLE 7410, GV_FOAM 7411
+  (the foam parts).
+* ``psfail`` (default): *CONTROL_SOLID PSFAIL = GV_FOAM: an inverted foam solid is deleted instead of
+  stopping the run (its mass stays at its nodes; the kernel reports the count and mass). A load-case
+  master writes one *CONTROL_SOLID for the whole model instead (:mod:`pedcert.loadcase.decks`).
 
 The thesis used *MAT_FU_CHANG_FOAM with an unloading curve that it does not publish; MAT_057
 expresses the table B-6 parameters without inventing that curve (pedcert choice).
@@ -84,6 +88,7 @@ PSET_OUTER = 7401
 PSET_REGION0 = 7402  # GV_<REGION>, in the order of REGIONS, then windshield
 PSET_DEFORMABLE = 7409
 PSET_OUTER_DEFORMABLE = 7410
+PSET_FOAM = 7411
 NSET_SLIVER = 7501
 CONTACT_ID0 = 7600
 #: The band every small id (parts, sections, materials, curves, sets, contacts, hourglass) lies in.
@@ -145,8 +150,11 @@ def vehicle_deck(
     sliver_tie: bool = RUN_DEFAULTS["sliver_tie"],
     end_stop_strain: float | None = RUN_DEFAULTS["end_stop_strain"],
     end_stop_vdc: float = RUN_DEFAULTS["end_stop_vdc"],
+    psfail: bool = True,
 ) -> Deck:
-    """The keyword model of ``mesh`` with these run options (module docstring); ``speed`` mm/ms in +x."""
+    """The keyword model of ``mesh`` with these run options (module docstring); ``speed`` mm/ms in +x.
+    ``psfail``: write *CONTROL_SOLID PSFAIL on GV_FOAM (a load-case master, which joins it with the
+    pedestrian's set in its own single *CONTROL_SOLID, passes False)."""
     if foam_form not in (1, 2):
         raise ValueError(f"foam_form must be 1 or 2, got {foam_form}")
     n, ns = len(mesh.nodes), len(mesh.shells)
@@ -284,6 +292,10 @@ def vehicle_deck(
         [part_id(mesh, i) for i in outer if not mesh.parts[i].rigid],
         title="GV_OUTER_DEFORMABLE",
     )
+    foam = [part_id(mesh, i) for i, p in enumerate(mesh.parts) if p.kind == "hexa" and not p.rigid]
+    deck.add_part_set(PSET_FOAM, foam, title="GV_FOAM")
+    if psfail:
+        deck.add("CONTROL_SOLID", psfail=PSET_FOAM)
     if speed != 0.0:
         deck.add("INITIAL_VELOCITY_GENERATION", id=PSET_DEFORMABLE, styp=1, vx=float(speed))
         deck.add("INITIAL_VELOCITY_RIGID_BODY", pid=skel, vx=float(speed))
