@@ -91,11 +91,11 @@ def test_wrapping_walls_can_have_rows_through_the_depth(shape):
     """With wall_rows each wrapping wall spans OF in foam_layers(OF, h) rows whatever the foam's layer
     count (a wall one bilinear shell tall has no buckling mode and crushed edge-on as a strut: FCR cases
     1, 3, 8); its depth edges (node 1 -> 4) are OF / rows long and its inner rows are nodes of no
-    hexahedron, also in the run mesh (the foam collapse keeps them). Without (the default) one row."""
-    m, b6 = run_mesh(shape, 40.0, wall_rows=True), load_b6()
-    default = run_mesh(shape, 40.0)
-    walls = [i for i, p in enumerate(default.parts) if p.layer.startswith("wrap_")]
-    assert (np.isin(default.shell_part, walls)).sum() < (np.isin(m.shell_part, walls)).sum()
+    hexahedron, also in the run mesh (the foam collapse keeps them). Without, one row."""
+    m, b6 = run_mesh(shape, 40.0), load_b6()  # the default has the rows
+    one = run_mesh(shape, 40.0, wall_rows=False)
+    walls = [i for i, p in enumerate(one.parts) if p.layer.startswith("wrap_")]
+    assert (np.isin(one.shell_part, walls)).sum() < (np.isin(m.shell_part, walls)).sum()
     in_foam = np.zeros(len(m.nodes), bool)
     in_foam[m.hexes.ravel()] = True
     n_walls = 0
@@ -206,10 +206,10 @@ def test_mesh_is_deterministic():
 
 
 def test_wall_rows_default_comes_from_the_assumptions():
-    """None reads [mesh] wall_rows of pedcert_assumptions.toml (false: one row, as the load cases ran);
-    an explicit value wins either way."""
+    """None reads [mesh] wall_rows of pedcert_assumptions.toml (true: rows through the depth); an
+    explicit value wins either way."""
     from pedcert.vehicles.mesh import resolve_wall_rows
     from pedcert.vehicles.tables import load_assumptions
 
-    assert resolve_wall_rows(None) is bool(load_assumptions()["mesh"]["wall_rows"]) is False
+    assert resolve_wall_rows(None) is bool(load_assumptions()["mesh"]["wall_rows"]) is True
     assert resolve_wall_rows(True) is True and resolve_wall_rows(False) is False
