@@ -4,7 +4,7 @@
 
 Each DIR holds ``<SHAPE>_impactor_summary.csv`` (written by ``gv impactor --out DIR``). Columns: shape, case,
 status, max deflection, peak force, dissipated fraction, hourglass share, and the curve checks where the
-summary has them (loading drop before the peak, unloading above loading).
+summary has them (loading drop before the peak, unloading above loading, solids deleted by PSFAIL).
 """
 
 from __future__ import annotations
@@ -22,13 +22,21 @@ def rows(folder: Path):
                 yield shape, r
 
 
+def _deleted(r: dict) -> str:
+    n = int(r.get("deleted_solids") or 0)
+    return f"{n} ({float(r['deleted_mass_g']):.1f} g)" if n else "0"
+
+
 def main(folders: list[str]) -> int:
-    print("| shape | case | status | max defl. mm | peak F kN | dissipated | E_hg/E0 | drop kN | unl-ld kN |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print(
+        "| shape | case | status | max defl. mm | peak F kN | dissipated | E_hg/E0 | drop kN | unl-ld kN "
+        "| deleted |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for folder in folders:
         for shape, r in rows(Path(folder)):
             if r["status"] != "finished":
-                print(f"| {shape} | {r['case']} | {r['status']} | | | | | | |")
+                print(f"| {shape} | {r['case']} | {r['status']} | | | | | | | |")
                 continue
             hg = float(r["hourglass_fraction"])
             cells = [
@@ -38,6 +46,7 @@ def main(folders: list[str]) -> int:
                 f"{hg:.3f}" + (" ✗" if hg >= 0.10 else ""),
                 r.get("loading_drop_kN") or "",
                 r.get("unloading_excess_kN") or "",
+                _deleted(r),
             ]
             print(f"| {shape} | {r['case']} | finished | " + " | ".join(cells) + " |")
     return 0

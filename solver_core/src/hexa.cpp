@@ -208,11 +208,15 @@ void hexa_init(const Model& m, State& s) {
   h.n_eroded = 0;
   h.mass_eroded = 0.0;
   h.col_eroded = -1;
+  h.part_mass_eroded.assign(mm.npart, 0.0);
+  h.col_part_eroded.assign(mm.npart, -1);
   for (int64_t p = 0; p < mm.npart; ++p)
     if (mm.part_erode[p]) {
-      h.col_eroded = s.rec.add("hexa_eroded");
-      s.rec.add("hexa_eroded_mass");
-      break;
+      if (h.col_eroded < 0) {
+        h.col_eroded = s.rec.add("hexa_eroded");
+        s.rec.add("hexa_eroded_mass");
+      }
+      h.col_part_eroded[p] = s.rec.add("part_" + std::to_string(p) + "_eroded_mass");
     }
   h.ip_ptr.assign(ne + 1, 0);
   for (int64_t e = 0; e < ne; ++e) {
@@ -466,6 +470,7 @@ void hexa_forces(const Model& m, State& s) {
         h.dw_int[e] = h.dw_hg[e] = 0.0;
         ++h.n_eroded;
         h.mass_eroded += h.mass[e];
+        h.part_mass_eroded[hm.elem_part[e]] += h.mass[e];
         continue;
       }
       std::ostringstream o;
@@ -501,6 +506,8 @@ void hexa_record(const Model&, State& s) {
   if (h.col_eroded < 0) return;
   s.rec.row[h.col_eroded] = double(h.n_eroded);
   s.rec.row[h.col_eroded + 1] = h.mass_eroded;
+  for (size_t p = 0; p < h.col_part_eroded.size(); ++p)
+    if (h.col_part_eroded[p] >= 0) s.rec.row[h.col_part_eroded[p]] = h.part_mass_eroded[p];
 }
 
 }  // namespace pedcert

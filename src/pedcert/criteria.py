@@ -301,12 +301,31 @@ def quality_figures(
 
 
 def quality_notes(case: CaseResult) -> list[tuple[str, str, str]]:
-    """(channel, severity, message) beside the quality figures: negative sliding energy (warning)
-    and, where the producer supplies the HBM's own energies, the HBM-only hourglass share (info;
-    the thesis figure divides by the whole setup's total, which the vehicle's kinetic energy
+    """(channel, severity, message) beside the quality figures: negative sliding energy (warning),
+    deleted solids (warning: the model lost elements; thesis 2.2.5 sets no limit, so it is reported,
+    not judged) and, where the producer supplies the HBM's own energies, the HBM-only hourglass share
+    (info; the thesis figure divides by the whole setup's total, which the vehicle's kinetic energy
     dominates)."""
     out = []
     t = np.asarray(case.time_ms, dtype=float)
+    dm = case.deleted_mass_kg
+    if dm is not None:
+        d = np.asarray(dm, dtype=float)
+        if np.isfinite(d).any() and np.nanmax(d) > 0:
+            i = int(np.argmax(d > 0))
+            share = (
+                f" ({100 * np.nanmax(d) / case.model_mass_kg:.2g} % of the HBM mass)"
+                if case.model_mass_kg
+                else ""
+            )
+            out.append(
+                (
+                    "deleted_mass_kg",
+                    "warning",
+                    f"solids deleted (*CONTROL_SOLID PSFAIL): {1e3 * np.nanmax(d):.3g} g{share}, the first "
+                    f"by t = {t[i]:g} ms; their mass stays at the nodes, their stiffness is gone",
+                )
+            )
     ce = case.energy.get("contact")
     if ce is not None:
         a = np.asarray(ce, dtype=float)

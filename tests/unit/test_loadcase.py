@@ -215,3 +215,24 @@ def test_sliver_columns_are_tied_to_the_vehicle_body():
     kept = {tuple(h) for h in np.asarray(tied.hexas.elem_node)}
     gone = np.array([tuple(h) not in kept for h in mesh.hexes])
     assert np.abs(mesh.nodes[mesh.hexes[gone][:, :4], 1]).min() > 300.0
+
+
+def test_deleted_mass_is_split_into_pedestrian_and_vehicle_parts():
+    """Kernel part rows 0, 1 pedestrian, 2 vehicle: 1 g + 2 g deleted in the pedestrian, 5 g in the
+    vehicle; the HBM series (deleted_mass_kg) counts only the first two. No erosion: None."""
+    from types import SimpleNamespace
+
+    from pedcert.loadcase.outputs import _deleted_mass
+
+    cm = SimpleNamespace(vehicle_part_rows=(2,))
+    step = np.array([0.0, 0.0, 1.0])
+    ch = {
+        "hexa_eroded_mass": 8e-3 * step,
+        "part_0_eroded_mass": 1e-3 * step,
+        "part_1_eroded_mass": 2e-3 * step,
+        "part_2_eroded_mass": 5e-3 * step,
+        "part_1_internal": np.ones(3),
+    }
+    np.testing.assert_allclose(_deleted_mass(cm, ch, pedestrian=True), 3e-3 * step, rtol=1e-15)
+    np.testing.assert_allclose(_deleted_mass(cm, ch, pedestrian=False), 5e-3 * step, rtol=1e-15)
+    assert _deleted_mass(cm, {"part_1_internal": np.ones(3)}, pedestrian=True) is None

@@ -19,8 +19,9 @@ def _same(a, b):
         assert set(da) == set(db), d
         for k in da:
             assert np.array_equal(da[k], db[k]), f"{d}/{k}"
-    for k in ("added_mass_kg", "timestep_ms", "vehicle_x_mm", "vehicle_vx"):
-        assert np.array_equal(getattr(a, k), getattr(b, k)), k
+    for k in ("added_mass_kg", "timestep_ms", "vehicle_x_mm", "vehicle_vx", "deleted_mass_kg"):
+        assert (getattr(a, k) is None) == (getattr(b, k) is None), k
+        assert getattr(a, k) is None or np.array_equal(getattr(a, k), getattr(b, k)), k
     for k in ("hit_ms", "hivel", "wad_mm", "model_mass_kg", "h_ms", "c_ms", "status", "time_base"):
         assert getattr(a, k) == getattr(b, k), k
 
@@ -28,6 +29,8 @@ def _same(a, b):
 @pytest.fixture(scope="module")
 def res():
     r = synthetic_result_set(["FCR40", "SUV30"])
+    fcr = r.cases["FCR40"]  # one solid (1.2 g) deleted half-way (PSFAIL); SUV30 has no such channel
+    fcr.deleted_mass_kg = np.where(np.arange(len(fcr.time_ms)) >= len(fcr.time_ms) // 2, 1.2e-3, 0.0)
     r.cases["SUV30"] = synthetic_case("SUV30", time_base="raw", c_raw_ms=4.0)
     r.cases["SUV30"].status = "no_head_impact"
     r.cases["SUV30"].message = "ended at the bounded end time"

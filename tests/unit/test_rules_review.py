@@ -290,6 +290,29 @@ def test_hbm_only_hourglass_share_is_reported_as_info(rs):
     assert _quality(cv, "hourglass").value == pytest.approx(0.01) and cv.status == "passed"
 
 
+def test_deleted_solids_are_a_quality_warning_and_in_the_dossier(rs, tmp_path):
+    """1.2 g deleted from t = 5 ms (PSFAIL) of a 77 kg HBM: a warning of kind quality naming 1.2 g, 0.0016 %
+    and the time; no check row (thesis 2.2.5 has no limit), the case still passes; the dossier lists it
+    beside the quality table. A zero series or none: no note."""
+    from pedcert.report.dossier import render_html
+
+    cr = synthetic_case("FCR40")
+    t = np.asarray(cr.time_ms)
+    cr.deleted_mass_kg = np.where(t >= 5.0, 1.2e-3, 0.0)
+    cv = check_case(cr, rs, None)
+    (w,) = [f for f in cv.findings if f.channel == "deleted_mass_kg"]
+    assert w.severity == "warning" and w.kind == "quality"
+    assert "1.2 g" in w.message and "0.0016 %" in w.message and f"t = {t[t >= 5.0][0]:g} ms" in w.message
+    assert cv.status == "passed" and not any("deleted" in c.rule for c in cv.checks)
+    res = synthetic_result_set(["FCR40"])
+    res.cases["FCR40"] = cr
+    html = render_html(check_result_set(res, rs, None), None, tmp_path / "d.xhtml").read_text()
+    quality = html[html.index('id="quality"') : html.index('id="posture"')]
+    assert "deleted_mass_kg" in quality and "1.2 g" in quality
+    cr.deleted_mass_kg = np.zeros_like(t)
+    assert not [f for f in check_case(cr, rs, None).findings if f.channel == "deleted_mass_kg"]
+
+
 @pytest.mark.parametrize("mass", [0.077, 77000.0])
 def test_implausible_hbm_mass_is_a_unit_finding(rs, mass):
     """model_mass_kg 0.077 (t) or 77 000 (g): outside [1, 500] kg, so the added-mass share is not

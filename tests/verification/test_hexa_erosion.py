@@ -59,6 +59,7 @@ def test_with_erosion_the_solid_is_deleted_and_its_nodes_fly_free():
     eroded = h.channels["hexa_eroded"]
     assert eroded[-1] == 1.0 and eroded[h.time < A / V - 0.01].max() == 0.0
     assert h.channels["hexa_eroded_mass"][-1] == pytest.approx(RHO * A**3, rel=1e-9)
+    assert h.channels["part_0_eroded_mass"][-1] == h.channels["hexa_eroded_mass"][-1]  # by part
     after = h.time > A / V + 0.05
     vz = h.node_v[after, :, 2]
     assert np.all(vz == vz[0])  # free flight: no force after the deletion

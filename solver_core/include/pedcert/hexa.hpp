@@ -43,6 +43,8 @@ struct HexaState {
   int64_t n_eroded = 0;            // elements deleted so far (part_erode; skip = 1 from then on)
   double mass_eroded = 0.0;        // kg, their physical mass (kept at the nodes: momentum conserved)
   int64_t col_eroded = -1;         // recorder columns: hexa_eroded, hexa_eroded_mass (-1: none)
+  std::vector<double> part_mass_eroded;  // (np,) kg, deleted mass by part
+  std::vector<int64_t> col_part_eroded;  // (np,) recorder column part_<p>_eroded_mass (-1: not erodible)
   Gather gather;
   double dt_min = 0.0;             // ms, smallest element step (with added mass)
   int64_t dt_min_elem = -1;        // element that sets dt_min, for diagnostics

@@ -289,7 +289,7 @@ def _run_impactor_cases(
     summary = [
         f"# {shape} impactor cases (thesis table 5), h = {mesh.element_size:g} mm, hexa form {hexa_form}",
         "case,status,max_deflection_mm,peak_force_kN,loading_work_J,dissipated_fraction,hourglass_fraction,"
-        "loading_drop_kN,unloading_excess_kN",
+        "loading_drop_kN,unloading_excess_kN,deleted_solids,deleted_mass_g",
     ]
     for cid in ids:
         try:
@@ -317,7 +317,7 @@ def _run_impactor_cases(
         if not hist.ok:
             failed += 1
             typer.echo(f"  {cid:2d} {hist.status:9s} {hist.steps:7d} {wall:7.1f}   {hist.message}")
-            summary.append(f"{cid},{hist.status},,,,,,,")
+            summary.append(f"{cid},{hist.status},,,,,,,,,")
             continue
         fd = write_case_results(im.case, t, x, a, out)
         e0 = float(hist.channels["energy_total"][0]) or float("nan")
@@ -327,6 +327,9 @@ def _run_impactor_cases(
         neg = _negative_hourglass(hist.channels, im.report.part_ids, e0)
         if neg:
             flag += f"  negative part hourglass energy ({neg}): energy released, see README"
+        n_del, m_del = _deleted_solids(hist.channels)
+        if n_del:
+            flag += f"  {n_del} inverted foam solid(s) deleted ({m_del:.1f} g, *CONTROL_SOLID PSFAIL)"
         typer.echo(
             f"  {cid:2d} {hist.status:9s} {hist.steps:7d} {wall:7.1f} {fd.max_deflection:11.1f} "
             f"{fd.peak_force:9.2f} {fd.work_loading:8.1f} {fd.dissipated_fraction:7.3f} {hg:8.3f} "
@@ -334,7 +337,8 @@ def _run_impactor_cases(
         )
         summary.append(
             f"{cid},{hist.status},{fd.max_deflection:.2f},{fd.peak_force:.3f},{fd.work_loading:.2f},"
-            f"{fd.dissipated_fraction:.4f},{hg:.4f},{fd.loading_drop:.3f},{fd.unloading_excess:.3f}"
+            f"{fd.dissipated_fraction:.4f},{hg:.4f},{fd.loading_drop:.3f},{fd.unloading_excess:.3f},"
+            f"{n_del},{m_del:.3f}"
         )
         results.append((f"case {cid}", fd))
     (out / f"{shape}_impactor_summary.csv").write_text("\n".join(summary) + "\n")
@@ -352,13 +356,21 @@ def _negative_hourglass(channels: dict, part_ids, e0: float, floor: float = 0.01
     """Parts whose hourglass energy fell below -floor * E0 at some time, as 'pid: min J, ...'.
 
     A stiffness-form hourglass stores non-negative energy; a negative part total is energy the
-    control released (the kernel's rate form scales with the foam's current tangent modulus)."""
+    control released (a rate form whose stiffness falls with the foam's tangent did, until the kernel
+    held the stiffness at its largest value; the check stays as a guard)."""
     low = []
     for k, pid in enumerate(part_ids):
         ch = channels.get(f"part_{k}_hourglass")
         if ch is not None and float(ch.min()) < -floor * e0:
             low.append(f"{pid}: {float(ch.min()):.1f} J")
     return ", ".join(low)
+
+
+def _deleted_solids(channels: dict) -> tuple[int, float]:
+    """(count, mass g) of the solids the run deleted (kernel channels hexa_eroded, hexa_eroded_mass)."""
+    if "hexa_eroded" not in channels:
+        return 0, 0.0
+    return int(channels["hexa_eroded"][-1]), 1e3 * float(channels["hexa_eroded_mass"][-1])
 
 
 def _parse_cases(spec: str) -> list[int]:

@@ -144,6 +144,7 @@ class CaseModel:
     force_channels: dict[str, str]  # force group name -> kernel channel
     pedestrian_rows: np.ndarray  # kernel node rows of the pedestrian
     pedestrian_body_mass: float  # kg, the pedestrian's rigid bodies
+    vehicle_part_rows: tuple[int, ...] = ()  # kernel part rows of the vehicle (the others: pedestrian)
     counts: dict[str, int] = field(default_factory=dict)
     landmarks: dict[str, np.ndarray] = field(default_factory=dict)
     geometry: object = None  # the VehicleGeometry (for WAD)
@@ -254,6 +255,7 @@ def assemble_case(
         force_channels=force_channels,
         pedestrian_rows=ped_rows,
         pedestrian_body_mass=ped_body_mass,
+        vehicle_part_rows=tuple(k for k, pid in enumerate(rep.part_ids) if pid in veh_parts),
         counts=counts,
         landmarks=landmarks,
         geometry=geo,

@@ -89,6 +89,21 @@ def wad_of_point(xz_contour: np.ndarray, point_xz: np.ndarray) -> float:
     return float(s_best)
 
 
+def _deleted_mass(cm: CaseModel, ch: dict, pedestrian: bool) -> np.ndarray | None:
+    """(n,) kg of solids deleted so far in the pedestrian's (or the vehicle's) parts; None without
+    erosion (kernel channels part_<row>_eroded_mass)."""
+    if "hexa_eroded_mass" not in ch:
+        return None
+    veh = set(cm.vehicle_part_rows)
+    total = np.zeros(len(ch["hexa_eroded_mass"]))
+    for name, v in ch.items():
+        if name.startswith("part_") and name.endswith("_eroded_mass"):
+            row = int(name[5 : -len("_eroded_mass")])
+            if (row not in veh) == pedestrian:
+                total += np.asarray(v, float)
+    return total
+
+
 def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None, hivel_offset: float = 0.1):
     """The CaseResult of one run (complete or partial) and a list of notes."""
     threshold = cm.settings["force_nonzero_threshold_kn"] if threshold is None else threshold
@@ -129,6 +144,7 @@ def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None,
         head=head,
         energy=energy,
         added_mass_kg=np.asarray(ch["added_mass"], float),
+        deleted_mass_kg=_deleted_mass(cm, ch, pedestrian=True),
         timestep_ms=np.asarray(ch["timestep"], float),
         vehicle_x_mm=vx_disp,
         vehicle_vx=np.asarray(vvx, float),
@@ -144,9 +160,11 @@ def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None,
     if "hexa_eroded" in ch and float(ch["hexa_eroded"][-1]) > 0:
         # *CONTROL_SOLID PSFAIL: inverted solids were deleted instead of stopping the run
         k = int(np.argmax(np.asarray(ch["hexa_eroded"]) > 0))
+        ped, veh = (float(_deleted_mass(cm, ch, pedestrian=p)[-1]) for p in (True, False))
         notes.append(
             f"{int(ch['hexa_eroded'][-1])} {DELETED_SOLIDS_NOTE}, "
-            f"{1e3 * float(ch['hexa_eroded_mass'][-1]):.1f} g, the first by t = {t[k]:.1f} ms"
+            f"{1e3 * float(ch['hexa_eroded_mass'][-1]):.1f} g (pedestrian {1e3 * ped:.1f} g, vehicle "
+            f"{1e3 * veh:.1f} g), the first by t = {t[k]:.1f} ms"
         )
     c_ms = criteria.first_nonzero(t, forces[C_GROUP], threshold)
     h_ms = criteria.first_nonzero(t, forces[H_GROUP], threshold)

@@ -84,6 +84,8 @@ def _context(verdict: Verdict, cset: CorridorSet | None, figures: dict[str, str]
         "figures": figures,
         "hit_svg": hit_svg,
         "quality_rows": quality_rows,
+        # notes beside the criteria (deleted solids, negative sliding energy, HBM-only hourglass share)
+        "quality_notes": [f for f in findings if f.kind == "quality" and f.severity != "error"],
         "posture_rows": posture_rows,
         "corridor_rows": corridor_rows,
         "findings": findings,

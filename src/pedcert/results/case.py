@@ -48,6 +48,7 @@ class CaseResult:
     added_mass_kg: np.ndarray | None = None  # (n,) of the whole model (the producer's glstat)
     hbm_added_mass_kg: np.ndarray | None = None  # (n,) of the HBM's parts only, when supplied
     added_mass_rel: np.ndarray | None = None  # (n,) producer's relative added mass, fraction (info)
+    deleted_mass_kg: np.ndarray | None = None  # (n,) kg, the HBM's solids deleted so far (PSFAIL)
     timestep_ms: np.ndarray | None = None  # (n,)
     vehicle_x_mm: np.ndarray | None = None  # (n,) vehicle displacement
     vehicle_vx: np.ndarray | None = None  # (n,) m/s

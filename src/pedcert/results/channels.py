@@ -2,7 +2,7 @@
 
 A channel path is ``time_ms``, ``sensors/<NAME>/<x|y|z>``, ``forces/<GROUP>``,
 ``head/<SIGNAL>``, ``energy/<NAME>``, ``added_mass_kg``, ``hbm/added_mass_kg``,
-``added_mass_rel`` (a fraction), ``timestep_ms``, ``vehicle/x_mm``, ``vehicle/vx``.
+``added_mass_rel`` (a fraction), ``deleted_mass_kg``, ``timestep_ms``, ``vehicle/x_mm``, ``vehicle/vx``.
 Units are pedcert's (DESIGN.md §2); ``channel_unit`` names them.
 """
 
@@ -37,7 +37,8 @@ _KIND = {
 #: CaseResult attribute -> channel path of the (n,) series that are not in a dict.
 _SCALAR_SERIES = (
     ("added_mass_kg", "added_mass_kg"), ("hbm_added_mass_kg", "hbm/added_mass_kg"),
-    ("added_mass_rel", "added_mass_rel"), ("timestep_ms", "timestep_ms"),
+    ("added_mass_rel", "added_mass_rel"), ("deleted_mass_kg", "deleted_mass_kg"),
+    ("timestep_ms", "timestep_ms"),
     ("vehicle_x_mm", "vehicle/x_mm"), ("vehicle_vx", "vehicle/vx"),
 )  # fmt: skip
 _SERIES_ATTR = {p: a for a, p in _SCALAR_SERIES}
@@ -62,7 +63,7 @@ def channel_unit(path: str) -> str:
         return "kN"
     if path.startswith("energy/"):
         return "J"
-    if path in ("added_mass_kg", "hbm/added_mass_kg"):
+    if path in ("added_mass_kg", "hbm/added_mass_kg", "deleted_mass_kg"):
         return "kg"
     if path == "added_mass_rel":
         return "1"

@@ -7,8 +7,8 @@ per sample. Column names carry their unit so mistakes are visible:
 
     time_ms, <SENSOR>_x_mm, <SENSOR>_y_mm, <SENSOR>_z_mm (y optional, 0 when absent),
     force_<GROUP>_kN, head_acc_res_g, head_acc_z_g, head_vel_res_mps, head_vel_rel_res_mps,
-    energy_<NAME>_J, added_mass_kg, hbm_added_mass_kg, added_mass_rel (a fraction), timestep_ms,
-    vehicle_x_mm, vehicle_vx_mps
+    energy_<NAME>_J, added_mass_kg, hbm_added_mass_kg, added_mass_rel (a fraction), deleted_mass_kg,
+    timestep_ms, vehicle_x_mm, vehicle_vx_mps
 
 Forces: force_LEGS_BUMPER_kN (lower extremities against the bumper) is the channel that defines
 C (thesis 2.4.2); STRUCK_LEG_BUMPER, STRUCK_LEG_GV and HBM_BUMPER are the rule set's fallbacks.
@@ -33,7 +33,7 @@ _SCALARS = ("c_ms", "h_ms", "hit_ms", "hivel", "wad_mm", "model_mass_kg")
 
 def _column(path: str) -> str:
     p = path.split("/")
-    if path in ("time_ms", "added_mass_kg", "timestep_ms", "added_mass_rel"):
+    if path in ("time_ms", "added_mass_kg", "timestep_ms", "added_mass_rel", "deleted_mass_kg"):
         return path
     if path == "hbm/added_mass_kg":
         return "hbm_added_mass_kg"
@@ -57,6 +57,7 @@ _COLUMN_RE = [
 ]
 _FIXED = {"time_ms": "time_ms", "added_mass_kg": "added_mass_kg", "timestep_ms": "timestep_ms",
           "hbm_added_mass_kg": "hbm/added_mass_kg", "added_mass_rel": "added_mass_rel",
+          "deleted_mass_kg": "deleted_mass_kg",
           "vehicle_x_mm": "vehicle/x_mm", "vehicle_vx_mps": "vehicle/vx"}  # fmt: skip
 
 

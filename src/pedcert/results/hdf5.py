@@ -13,6 +13,7 @@ Layout, one group per case::
     /cases/<CASE>/added_mass_kg    (n,) kg, whole model
     /cases/<CASE>/hbm_added_mass_kg (n,) kg, the HBM's parts only (optional)
     /cases/<CASE>/added_mass_rel   (n,) fraction, the producer's relative added mass (optional)
+    /cases/<CASE>/deleted_mass_kg  (n,) kg, the HBM's solids deleted so far (PSFAIL; optional)
     /cases/<CASE>/timestep_ms      (n,) ms
     /cases/<CASE>/vehicle/x_mm     (n,) mm;  /cases/<CASE>/vehicle/vx (n,) m/s
     /cases/<CASE>/landmarks/<NAME> (3,) mm, initial posture points (optional)
@@ -37,7 +38,9 @@ FORMAT = "pedcert-results"
 FORMAT_VERSION = 1
 _FLOAT_ATTRS = {"c_ms": "c_ms", "h_ms": "h_ms", "hit_ms": "hit_ms", "hivel": "hivel_ms", "wad_mm": "wad_mm",
                 "model_mass_kg": "model_mass_kg"}  # fmt: skip
-_SERIES = tuple((a, a) for a in ("added_mass_kg", "hbm_added_mass_kg", "added_mass_rel", "timestep_ms"))
+_SERIES = tuple(
+    (a, a) for a in ("added_mass_kg", "hbm_added_mass_kg", "added_mass_rel", "deleted_mass_kg", "timestep_ms")
+)
 _DICTS = ("sensors", "forces", "head", "energy", "landmarks")
 
 

@@ -101,6 +101,7 @@ def _sanitize(case: CaseResult) -> tuple[CaseResult, list[Finding], dict[str, st
     }
     for attr, channel in (("added_mass_kg", "added_mass_kg"), ("timestep_ms", "timestep_ms"),
                           ("hbm_added_mass_kg", "hbm/added_mass_kg"), ("added_mass_rel", "added_mass_rel"),
+                          ("deleted_mass_kg", "deleted_mass_kg"),
                           ("vehicle_x_mm", "vehicle/x_mm"), ("vehicle_vx", "vehicle/vx")):  # fmt: skip
         v = getattr(case, attr)
         if v is not None:
