@@ -29,14 +29,14 @@ def _deleted(r: dict) -> str:
 
 def main(folders: list[str]) -> int:
     print(
-        "| shape | case | status | max defl. mm | peak F kN | dissipated | E_hg/E0 | drop kN | unl-ld kN "
-        "| deleted |"
+        "| shape | case | status | max defl. mm | peak F kN | dissipated | E_hg/E0 | drop kN | drop CFC kN "
+        "| unl-ld kN | deleted |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for folder in folders:
         for shape, r in rows(Path(folder)):
             if r["status"] != "finished":
-                print(f"| {shape} | {r['case']} | {r['status']} | | | | | | | |")
+                print(f"| {shape} | {r['case']} | {r['status']} | | | | | | | | |")
                 continue
             hg = float(r["hourglass_fraction"])
             cells = [
@@ -45,6 +45,7 @@ def main(folders: list[str]) -> int:
                 f"{float(r['dissipated_fraction']):.3f}",
                 f"{hg:.3f}" + (" ✗" if hg >= 0.10 else ""),
                 r.get("loading_drop_kN") or "",
+                r.get("loading_drop_cfc_kN") or "",
                 r.get("unloading_excess_kN") or "",
                 _deleted(r),
             ]

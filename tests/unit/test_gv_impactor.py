@@ -134,6 +134,28 @@ def test_curve_shape_checks():
     assert unloading_excess(load, np.array([[7.5, 10.0], [2.5, 3.0]])) == pytest.approx(1.0)
 
 
+def test_cfc_filtered_loading_drop_ignores_the_first_ringing():
+    """The linear spring's loading (a half-period pi sqrt(m/k) = 34 ms) with a 2 kHz ringing of 3 kN
+    that decays in 2 ms on top, as the interface shell's start gives: unfiltered, the loading curve
+    (sampled every 2.5 mm, about twice per ringing period) falls by more than 1 kN before its peak;
+    through CFC 180 (gain 1 / (1 + (2000 / 374)^4) = 1e-3 at 2 kHz,
+    1 - 2e-6 at 15 Hz) it rises monotonically to within 0.05 kN and equals k d within 0.005 kN beyond
+    25 mm (the filter smears the ringing's start over the first 25 mm: 0.28 kN at d = 0)."""
+    m, v0, k = 5.95, 11.11, 0.05
+    t, d, acc, _ = _spring_history(k, k, m, v0, n=4001)
+    ring = 3.0 * np.sin(2 * np.pi * 2.0 * t) * np.exp(-t / 0.5)  # kN; t in ms, 2 kHz
+    e = np.array([-1.0, 0.0, 0.0])
+    a = (acc - ring / m)[:, None] * e
+    dt = float(np.median(np.diff(t)))
+    assert dt <= 0.1  # the filter sees the ringing resolved
+    raw = force_deflection(t, d[:, None] * e, a, e, m)
+    fd = force_deflection(t, d[:, None] * e, a, e, m, cfc=180.0)
+    assert raw.loading_drop > 1.0 and np.isnan(raw.loading_drop_filtered)
+    assert fd.loading_drop_filtered < 0.05
+    d_f, f_f = fd.loading_filtered.T
+    assert np.abs(f_f - k * d_f)[d_f > 25.0].max() < 0.005
+
+
 def test_force_deflection_rejects_bad_history():
     with pytest.raises(ValueError, match="increasing time"):
         force_deflection([0, 1, 1], np.zeros((3, 3)), np.zeros((3, 3)), [1, 0, 0], 5.95)

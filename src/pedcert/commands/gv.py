@@ -210,7 +210,8 @@ def impactor(
     Each case runs as a keyword deck (vehicle include + impactor, see README): written, read back and
     compiled as `pedcert solve` does, so `pedcert solve DIR/<NAME>_case<k>.k` gives the same result.
     Curve checks (thesis 2.5.2 shape): `drop kN` is the largest fall of the loading force before its peak
-    (0: monotonic rise), `unl-ld kN` the largest amount unloading lies above loading (<= 0: below)."""
+    (0: monotonic rise), `CFC kN` the same of the CFC-filtered force (assumptions [impactor]
+    force_filter_cfc), `unl-ld kN` the largest amount unloading lies above loading (<= 0: below)."""
     from pedcert.vehicles.impactor import impactor_cases, missing_kernel_capabilities
 
     shape = _shape(name)
@@ -283,13 +284,13 @@ def _run_impactor_cases(
     )
     typer.echo(
         f"  {'id':>2s} {'status':9s} {'steps':>7s} {'wall s':>7s} {'max defl mm':>11s} {'peak F kN':>9s} "
-        f"{'W load J':>8s} {'dissip.':>7s} {'E_hg/E_0':>8s} {'drop kN':>7s} {'unl-ld kN':>9s}"
+        f"{'W load J':>8s} {'dissip.':>7s} {'E_hg/E_0':>8s} {'drop kN':>7s} {'CFC kN':>6s} {'unl-ld kN':>9s}"
     )
     results, failed = [], 0
     summary = [
         f"# {shape} impactor cases (thesis table 5), h = {mesh.element_size:g} mm, hexa form {hexa_form}",
         "case,status,max_deflection_mm,peak_force_kN,loading_work_J,dissipated_fraction,hourglass_fraction,"
-        "loading_drop_kN,unloading_excess_kN,deleted_solids,deleted_mass_g",
+        "loading_drop_kN,unloading_excess_kN,deleted_solids,deleted_mass_g,loading_drop_cfc_kN",
     ]
     for cid in ids:
         try:
@@ -317,7 +318,7 @@ def _run_impactor_cases(
         if not hist.ok:
             failed += 1
             typer.echo(f"  {cid:2d} {hist.status:9s} {hist.steps:7d} {wall:7.1f}   {hist.message}")
-            summary.append(f"{cid},{hist.status},,,,,,,,,")
+            summary.append(f"{cid},{hist.status},,,,,,,,,,")
             continue
         fd = write_case_results(im.case, t, x, a, out)
         e0 = float(hist.channels["energy_total"][0]) or float("nan")
@@ -333,12 +334,12 @@ def _run_impactor_cases(
         typer.echo(
             f"  {cid:2d} {hist.status:9s} {hist.steps:7d} {wall:7.1f} {fd.max_deflection:11.1f} "
             f"{fd.peak_force:9.2f} {fd.work_loading:8.1f} {fd.dissipated_fraction:7.3f} {hg:8.3f} "
-            f"{fd.loading_drop:7.2f} {fd.unloading_excess:9.2f}{flag}"
+            f"{fd.loading_drop:7.2f} {fd.loading_drop_filtered:6.2f} {fd.unloading_excess:9.2f}{flag}"
         )
         summary.append(
             f"{cid},{hist.status},{fd.max_deflection:.2f},{fd.peak_force:.3f},{fd.work_loading:.2f},"
             f"{fd.dissipated_fraction:.4f},{hg:.4f},{fd.loading_drop:.3f},{fd.unloading_excess:.3f},"
-            f"{n_del},{m_del:.3f}"
+            f"{n_del},{m_del:.3f},{fd.loading_drop_filtered:.3f}"
         )
         results.append((f"case {cid}", fd))
     (out / f"{shape}_impactor_summary.csv").write_text("\n".join(summary) + "\n")

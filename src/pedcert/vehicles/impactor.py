@@ -127,6 +127,9 @@ class ForceDeflection:
     step: float
     work_loading: float  # J, integral of F d(deflection) up to maximum deflection
     work_unloading: float  # J, energy returned from maximum deflection to the end
+    cfc: float | None = None  # Hz, class of the filtered force (None: not filtered)
+    force_filtered: np.ndarray | None = None  # (n,) kN, the force through the CFC filter
+    loading_filtered: np.ndarray | None = None  # (k, 2) as loading, of the filtered force
 
     @property
     def max_deflection(self) -> float:
@@ -145,6 +148,12 @@ class ForceDeflection:
         """Largest fall (kN) of the resampled loading force below its running maximum before the peak:
         0 when the loading curve rises monotonically to its peak (the thesis 2.5.2 shape)."""
         return loading_drop(self.loading)
+
+    @property
+    def loading_drop_filtered(self) -> float:
+        """The loading drop of the CFC-filtered force (nan without a filter): the monotonic-loading check
+        without the interface shell's first ringing, which the unfiltered curve carries."""
+        return float("nan") if self.loading_filtered is None else loading_drop(self.loading_filtered)
 
     @property
     def unloading_excess(self) -> float:
@@ -181,10 +190,14 @@ def _resample(defl: np.ndarray, force: np.ndarray, step: float, decreasing: bool
     return out[::-1] if decreasing else out
 
 
-def force_deflection(t, x_cog, a_cog, direction, mass: float, step: float = 2.5) -> ForceDeflection:
+def force_deflection(
+    t, x_cog, a_cog, direction, mass: float, step: float = 2.5, cfc: float | None = None
+) -> ForceDeflection:
     """Force-deflection from a CoG history: t (n,) ms, x_cog (n, 3) mm, a_cog (n, 3) mm/ms^2.
 
-    deflection = (x - x0) . d, force = -mass * a . d (kN), split at the maximum deflection.
+    deflection = (x - x0) . d, force = -mass * a . d (kN), split at the maximum deflection. ``cfc``:
+    also the force through a CFC filter of that class (:mod:`pedcert.cfc`) and its loading curve; the
+    unfiltered curves stay the result (thesis 2.5.2 names no filter).
     """
     t = np.asarray(t, float)
     x = np.asarray(x_cog, float)
@@ -200,6 +213,7 @@ def force_deflection(t, x_cog, a_cog, direction, mass: float, step: float = 2.5)
     i_max = int(np.argmax(defl))
     w_load = float(np.trapezoid(force[: i_max + 1], defl[: i_max + 1]))
     w_unload = float(-np.trapezoid(force[i_max:], defl[i_max:]))
+    filtered = None if cfc is None else _filtered(t, force, cfc)
     return ForceDeflection(
         t,
         defl,
@@ -210,7 +224,20 @@ def force_deflection(t, x_cog, a_cog, direction, mass: float, step: float = 2.5)
         step,
         w_load,
         w_unload,
+        cfc,
+        filtered,
+        None if filtered is None else _resample(defl[: i_max + 1], filtered[: i_max + 1], step, False),
     )
+
+
+def _filtered(t: np.ndarray, force: np.ndarray, cfc: float) -> np.ndarray:
+    """``force`` through the CFC filter, on a uniform grid of the median interval (a run's last sample
+    can fall between outputs) and interpolated back to ``t``."""
+    from pedcert.cfc import cfc_filter
+
+    dt = float(np.median(np.diff(t)))
+    grid = t[0] + dt * np.arange(int(np.floor((t[-1] - t[0]) / dt + 1e-9)) + 1)
+    return np.interp(t, grid, cfc_filter(np.interp(grid, t, force), dt, cfc))
 
 
 def write_force_deflection_csv(fd: ForceDeflection, path: Path, header: str = "") -> None:
@@ -224,7 +251,10 @@ def write_force_deflection_csv(fd: ForceDeflection, path: Path, header: str = ""
         )
         w = csv.writer(fh)
         w.writerow(["phase", "deflection_mm", "force_kN"])
-        for phase, arr in (("loading", fd.loading), ("unloading", fd.unloading)):
+        phases = [("loading", fd.loading), ("unloading", fd.unloading)]
+        if fd.loading_filtered is not None:
+            phases.append((f"loading_cfc{fd.cfc:g}", fd.loading_filtered))
+        for phase, arr in phases:
             for dd, ff in arr:
                 w.writerow([phase, f"{dd:.4f}", f"{ff:.6f}"])
 
@@ -252,8 +282,12 @@ def missing_kernel_capabilities() -> list[str]:
 def write_case_results(case: ImpactorCase, t, x_cog, a_cog, out_dir: Path) -> ForceDeflection:
     """Post-process one run: `<shape>_case<id>_fd.csv` and `.png` in `out_dir`; returns the curves."""
     from pedcert.vehicles.plot import force_deflection_figure, save
+    from pedcert.vehicles.tables import load_assumptions
 
-    fd = force_deflection(t, x_cog, a_cog, case.direction, case.spec.mass, case.spec.deflection_step)
+    cfc = load_assumptions()["impactor"].get("force_filter_cfc")
+    fd = force_deflection(
+        t, x_cog, a_cog, case.direction, case.spec.mass, case.spec.deflection_step, cfc=cfc and float(cfc)
+    )
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = out_dir / f"{case.shape}_case{case.id}_fd"
     header = (
