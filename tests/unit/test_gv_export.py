@@ -21,14 +21,20 @@ def rds_deck(tmp_path_factory):
     return read_deck(path), run_mesh("RDS", 40.0)
 
 
-def test_mesh_round_trip(rds_deck):
+def test_mesh_round_trip(rds_deck, tmp_path):
     deck, mesh = rds_deck
     np.testing.assert_array_equal(deck.node_xyz, mesh.nodes)
     np.testing.assert_array_equal(deck.node_rows(deck.shell_nodes.ravel()).reshape(-1, 4), mesh.shells)
     keep = ~sliver_columns(mesh, ex.RUN_DEFAULTS["sliver_ratio"])
     np.testing.assert_array_equal(deck.node_rows(deck.solid_nodes.ravel()).reshape(-1, 8), mesh.hexes[keep])
     assert sorted(deck.parts) == [ex.PART_ID0 + p.pid for p in mesh.parts]
-    tied = deck.node_rows(deck.nsets[ex.NSET_SLIVER].ids)
+    assert keep.all() and ex.NSET_SLIVER not in deck.nsets  # the arc-length grid has no sliver column
+    ratio = 0.665  # asked for more (the narrowest RDS columns are 0.659-0.664 h): those are left out, tied
+    write_deck("RDS", tmp_path / "rds_tied.k", 40.0, sliver_ratio=ratio)
+    tied_deck = read_deck(tmp_path / "rds_tied.k")
+    keep = ~sliver_columns(mesh, ratio)
+    assert 0 < (~keep).sum() and len(tied_deck.solid_id) == keep.sum()
+    tied = tied_deck.node_rows(tied_deck.nsets[ex.NSET_SLIVER].ids)
     np.testing.assert_array_equal(tied, np.unique(mesh.hexes[~keep]))
 
 
@@ -38,9 +44,9 @@ def test_free_slivers_are_left_out_but_not_tied(tmp_path):
     from pedcert.solve import compile_deck
 
     path = tmp_path / "rds_free.k"
-    write_deck("RDS", path, 40.0, sliver_tie=False)
+    write_deck("RDS", path, 40.0, sliver_tie=False, sliver_ratio=0.665)
     deck, mesh = read_deck(path), run_mesh("RDS", 40.0)
-    sliver = sliver_columns(mesh, ex.RUN_DEFAULTS["sliver_ratio"])
+    sliver = sliver_columns(mesh, 0.665)
     assert len(deck.solid_id) == (~sliver).sum() and ex.NSET_SLIVER not in deck.nsets and not deck.extra_nodes
     deck.add("CONTROL_TERMINATION", endtim=1.0)
     model, _ = compile_deck(deck)
@@ -69,7 +75,7 @@ def test_materials_and_rigid_body(rds_deck):
     assert merged == {ex.part_id(mesh, i) for i in mesh.rigid_bodies["vehicle"]} - {skel}
     sk = deck.materials[deck.parts[skel].mid]
     assert (sk["cmo"], sk["con1"], sk["con2"]) == (1.0, 5, 7)  # x translation only
-    assert [deck.extra_nodes[0]["pid"], deck.extra_nodes[0]["nsid"]] == [skel, ex.NSET_SLIVER]
+    assert not deck.extra_nodes  # no sliver column to tie on the arc-length grid
     assert len([r for r in deck.setup if r.keyword.startswith("CONTACT_AUTOMATIC_SURFACE_TO_SURFACE")]) == 5
 
 

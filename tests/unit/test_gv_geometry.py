@@ -79,8 +79,11 @@ def test_surface_contains_midsection_and_top_view_curves(geos, shape):
         mid = c.point(s, 0.0)
         np.testing.assert_allclose(mid[:, 1], 0.0, atol=1e-12)
         np.testing.assert_allclose(mid[:, [0, 2]], c.mid(s), atol=1e-12)
+        # v is the arc-length fraction along the top-view curves (equal pieces: Bezier.arc_parameters)
         ld = c.point(0.0, s)
-        np.testing.assert_allclose(ld[:, [0, 1]], c.top_ld(s), atol=1e-12)
+        np.testing.assert_allclose(ld[:, [0, 1]], c.top_ld(c.top_ld.arc_parameters(6)), atol=1e-9)
+        tr = c.point(1.0, s)
+        np.testing.assert_allclose(tr[:, [0, 1]], c.top_tr(c.top_tr.arc_parameters(6)), atol=1e-9)
         np.testing.assert_allclose(ld[:, 2], p["LdMz"], atol=1e-12)
         np.testing.assert_allclose(c.point(1.0, 1.0), [p["TrEx"], p["TrEy"], p["TrMz"]], atol=1e-12)
 

@@ -9,6 +9,7 @@ from scipy.spatial import cKDTree
 from pedcert.vehicles.export import run_mesh
 from pedcert.vehicles.materials import mass_budget, part_masses, vehicle_materials
 from pedcert.vehicles.mesh import _hex_jacobians, build_mesh, foam_layers, shell_areas, shell_normals
+from pedcert.vehicles.mesh_ops import sliver_columns
 from pedcert.vehicles.tables import REGIONS, load_b1, load_b6
 
 SHAPES = ("FCR", "MPV", "RDS", "SUV")
@@ -213,3 +214,21 @@ def test_wall_rows_default_comes_from_the_assumptions():
 
     assert resolve_wall_rows(None) is bool(load_assumptions()["mesh"]["wall_rows"]) is True
     assert resolve_wall_rows(True) is True and resolve_wall_rows(False) is False
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_no_sliver_columns_and_no_thin_shells_on_the_arc_length_grid(shape):
+    """Lateral grid by arc length along the top-view curves (geometry.CurveSurface.point): no foam column
+    is narrower across the vehicle than 0.5 h, and no deformable shell's area / longest edge is below
+    0.06 h at h 40 and 20. By Bezier parameter there were 110-328 sliver columns per shape at h 40 and
+    RDS bonnet shells of 1.95 mm (0.049 h; 0.76 mm = 0.038 h at h 20) at the rear corners; now the least
+    is the RDS bonnet's 4.2 mm (0.105 h) and 1.36 mm (0.068 h): skewed quads where the swept edge runs
+    almost along the rows, which a structured grid cannot avoid."""
+    for h in (40.0, 20.0):
+        m = run_mesh(shape, h)
+        assert not sliver_columns(m, 0.5).any(), h
+        x = m.nodes[m.shells]
+        longest = np.linalg.norm(np.roll(x, -1, axis=1) - x, axis=2).max(axis=1)
+        deformable = ~np.array([m.parts[p].rigid for p in m.shell_part])
+        length = (shell_areas(m.nodes, m.shells) / longest)[deformable]
+        assert length.min() > 0.06 * h, (h, length.min())

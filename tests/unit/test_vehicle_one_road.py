@@ -35,7 +35,9 @@ H = 80.0  # mm
 SPEED = 11.11  # mm/ms (40 km/h)
 T_END = 2.0  # ms
 DT_MAX = 0.01  # ms
-OPTIONS = {"foam_form": 1, "sliver_ratio": 0.5, "end_stop_strain": 0.8, "end_stop_vdc": 20.0}
+# sliver ratio 0.75: the arc-length grid has no column below 0.5 h; its narrowest FCR columns at h 80
+# (0.745-0.75 h) give the tie something to hold
+OPTIONS = {"foam_form": 1, "sliver_ratio": 0.75, "end_stop_strain": 0.8, "end_stop_vdc": 20.0}
 WALL_GAP = 1.0  # mm ahead of the foremost vehicle node
 needs_kernel = pytest.mark.skipif(
     not importlib.util.find_spec("pedcert._core"), reason="the compiled kernel is not built"
@@ -111,7 +113,7 @@ def test_the_fields_hold_the_run_options(both, mesh):
     f = deck_model.compile()
     (body,) = next(s for s in deck_model.stages if isinstance(s, RigidBodies)).bodies
     assert body.fixed == VEHICLE_FIXED and body.velocity == (SPEED, 0.0, 0.0)
-    sliver = sliver_columns(mesh, 0.5)
+    sliver = sliver_columns(mesh, OPTIONS["sliver_ratio"])
     assert 0 < sliver.sum() < len(sliver) and f["hexa_elem_node"].shape[0] == (~sliver).sum()
     assert set(np.unique(mesh.hexes[sliver]).tolist()) <= set(body.nodes)
     table = next(s for s in deck_model.stages if isinstance(s, MaterialTable))

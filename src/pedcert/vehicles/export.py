@@ -43,10 +43,9 @@ Run option -> keyword (what the kernel does with it, ``pedcert.solve`` honours e
   element, so the model weighs table B-1 (the foam and shell mass at body nodes goes to the body).
 * ``sliver_ratio``: sliver foam columns (:func:`pedcert.vehicles.mesh_ops.sliver_columns`) are left
   out of *ELEMENT_SOLID; with ``sliver_tie`` (default) their nodes are *SET_NODE_LIST 7501, tied to
-  the skeleton with *CONSTRAINED_EXTRA_NODES_SET. The tie makes the outer 50-100 mm of the spoiler,
-  bumper, grill (and MPV/RDS bonnet lead) ends rigid: a load case never reaches them (the pedestrian
-  stands at y = 0), but the offset impactor cases 2 and 4 do (README of reference_data/gv);
-  ``sliver_tie=False`` leaves those nodes free (the interface strip then rests on the end stop only).
+  the skeleton with *CONSTRAINED_EXTRA_NODES_SET; ``sliver_tie=False`` leaves those nodes free. The
+  arc-length lateral grid has no column below the default 0.5 h, so the default deck has neither
+  (the tied strip that the offset impactor cases 2 and 4 used to hit is gone).
 * end stops: *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE_ID per region, interface part (SSID) against
   compaction part (MSID), SOFT = 2, VDC = ``end_stop_vdc``; ``end_stop_strain``: MST (the compaction
   side's contact thickness) = 2 ((1 - strain) OF - TH/2), so the stop engages at that foam strain.

@@ -18,15 +18,23 @@ readings pedcert takes, drawn by `pedcert gv show --plot`):
   corner swept 60 deg rearward; 157 deg (a line, oriented along the curve) is the same as -23 deg.
 * Surface of curve k: S(s, v) = C(s) + (1 - s) D_Ld(v) + s D_Tr(v), where C is the midsection
   curve (s its Bezier parameter) and D_Ld, D_Tr are the lateral top-view offsets from the
-  midsection point at the start and end (v their parameter, 0 at y = 0, 1 at the edge). Each
-  horizontal section s = const lies at the height of C(s); the surface passes exactly through the
-  midsection curve (v = 0) and both top-view curves (s = 0, 1). Neighbouring curves share their
-  top-view curves, so the surface is closed from sp1 to bnt. The model is mirrored to y < 0.
+  midsection point at the start and end, v the fraction of each top-view curve's arc length (0 at
+  y = 0, 1 at the edge). Each horizontal section s = const lies at the height of C(s); the surface
+  passes exactly through the midsection curve (v = 0) and both top-view curves (s = 0, 1).
+  Neighbouring curves share their top-view curves, so the surface is closed from sp1 to bnt. The
+  model is mirrored to y < 0.
+  Pairing the two top-view curves by arc-length fraction, not by Bezier parameter, is a pedcert
+  choice (the thesis does not say how the surface fills in between): the Bezier parameter runs
+  slowly where control points crowd (the swept corners), so equal parameter steps left 6-16 mm wide
+  sliver columns at the lateral ends at h 40 (110-328 per shape) and RDS bonnet shells 1.95 mm
+  across at the rear corners; by arc length the mesh has none below 0.5 h and those shells are
+  4.2 mm (issue 5).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -46,14 +54,26 @@ class CurveSurface:
     top_ld: Bezier  # in (x, y), from (LdMx, 0) to (LdEx, LdEy), at z = LdMz
     top_tr: Bezier  # in (x, y), from (TrMx, 0) to (TrEx, TrEy), at z = TrMz
 
+    @cached_property
+    def _arc_tables(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+        """(arc-length fraction, Bezier parameter) of each top-view curve on a fine polyline."""
+        out = []
+        for top in (self.top_ld, self.top_tr):
+            t = np.linspace(0.0, 1.0, 2001)
+            cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(top(t), axis=0), axis=1))])
+            out.append((cum / cum[-1] if cum[-1] > 0 else t, t))
+        return out[0], out[1]
+
     def point(self, s, v) -> np.ndarray:
-        """Surface points (..., 3) for broadcastable parameter arrays s, v in [0, 1]."""
+        """Surface points (..., 3) for broadcastable arrays s (midsection Bezier parameter) and v
+        (arc-length fraction of the top-view curves), both in [0, 1]."""
         s, v = np.broadcast_arrays(np.asarray(s, float), np.asarray(v, float))
         shape = s.shape
         s, v = s.ravel(), v.ravel()
         c = self.mid(s)
-        d_ld = self.top_ld(v) - self.top_ld.ctrl[0]
-        d_tr = self.top_tr(v) - self.top_tr.ctrl[0]
+        (f_ld, t_ld), (f_tr, t_tr) = self._arc_tables
+        d_ld = self.top_ld(np.interp(v, f_ld, t_ld)) - self.top_ld.ctrl[0]
+        d_tr = self.top_tr(np.interp(v, f_tr, t_tr)) - self.top_tr.ctrl[0]
         w = s[:, None]
         lateral = (1.0 - w) * d_ld + w * d_tr
         out = np.column_stack([c[:, 0] + lateral[:, 0], lateral[:, 1], c[:, 1]])

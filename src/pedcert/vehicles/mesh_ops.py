@@ -84,10 +84,12 @@ def sliver_columns(mesh: VehicleMesh, ratio: float) -> np.ndarray:
     """Boolean mask (nh,) of the foam hexahedra whose outer face is narrower across the vehicle than
     ``ratio`` x the element size.
 
-    Why: at the lateral ends of the blocks the top-view grid narrows to 6-16 mm at 40 mm, and these
-    sliver columns invert when the interface membrane pulls their edge inward (measured in all twelve
-    load cases at 10-22 ms). A run leaves them out of the foam and ties their nodes to the vehicle body
-    (the fascia's lateral end held by the body, as a real fascia is by the fenders).
+    Why: with the lateral grid in equal steps of the top-view Bezier parameter, the blocks' lateral
+    ends narrowed to 6-16 mm at h 40, and these sliver columns inverted when the interface membrane
+    pulled their edge inward (all twelve load cases, 10-22 ms). A run leaves such columns out of the
+    foam and ties their nodes to the vehicle body. The grid is now in equal arc-length steps
+    (:meth:`pedcert.vehicles.geometry.CurveSurface.point`), which leaves no column below 0.5 h at h 20-60:
+    at the default ratio this is a guard that finds nothing.
     """
     if not ratio > 0:
         raise ValueError(f"sliver_ratio must be > 0, got {ratio}")
