@@ -320,7 +320,6 @@ void hexa_forces(const Model& m, State& s) {
     double Lc[3][3];
     vel_grad(v, B, Lc);
     double modulus = wave_modulus_solid(mm, mat);
-    double hg_modulus = 0.0;  // GPa, the modulus whose step holds the hourglass stiffness (form 1)
     const int64_t ip0 = h.ip_ptr[e];
     if (mm.part_hexa_form[p] == 1) {
       double* sg = &h.sig[6 * ip0];
@@ -351,18 +350,22 @@ void hexa_forces(const Model& m, State& s) {
         // element's hourglass-mode stiffness for every nu; with lambda + 2 mu and no 1/8 it was
         // 2.4-13x stiffer than the fully integrated element (review R1).
         //
-        // The stiffness follows the foam's tangent and the element's size, but never decreases: in
-        // the rate form dQ = k du the work Q du equals d(Q^2 / 2k) + Q^2 dk / 2k^2, so with dk >= 0
-        // the hourglass work is at least the stored Q^2 / 2k >= 0. A stiffness that falls (a mode
-        // loaded on the stiff compacted tangent, unloaded on the soft one) releases energy the mode
-        // never received: part hourglass energies of -110 J in the GV impactor runs (issue 5).
-        const double k_now = hgc * hourglass_shear_modulus(mm, mat, modulus) * vol * bb / (3.0 * 8.0);
-        const double k = std::max(h.hgk[e], k_now);
+        // The stiffness follows the foam's tangent and the element's size, down as well as up. In the
+        // rate form dQ = k du the work Q du equals d(Q^2 / 2k) + Q^2 dk / 2k^2: while k rises the work
+        // is at least the stored Q^2 / 2k. A k that falls with Q kept (a mode loaded on the stiff
+        // compacted tangent, unloaded on the soft one) released energy the mode never received: part
+        // hourglass energies of -110 J in the GV impactor runs (issue 5). So when k falls the stored
+        // forces fall with it, Q <- Q k / k_old, as in a total form Q = k u: the stored energy drops by
+        // the factor k / k_old and that share is dissipated, never returned. The work stays >= 0.
+        // (A stiffness that may only rise locks the modes of a foam on its plateau: the bonnet-lead
+        // foam, T2 = T3 ~ 0, reached 42 % hourglass energy in FCR impactor case 5.)
+        const double k = hgc * hourglass_shear_modulus(mm, mat, modulus) * vol * bb / (3.0 * 8.0);
+        const double k_old = h.hgk[e];
         h.hgk[e] = k;
-        // The step must also hold the hourglass modes: lambda_max of their stiffness is |gamma|^2 k =
-        // 8 k on nodes of mass rho V / 8, which for a cube of side l is the step l / c of a modulus
-        // 24 k / (V B.B). It binds only once the stiffness exceeds ~20x the current one's.
-        hg_modulus = 24.0 * k / (vol * bb);
+        if (k < k_old) {
+          const double r = k / k_old;
+          for (int i = 0; i < 12; ++i) h.hgq[12 * e + i] *= r;
+        }
         const double w01 = 0.5 * (Lc[0][1] - Lc[1][0]), w12 = 0.5 * (Lc[1][2] - Lc[2][1]),
                      w20 = 0.5 * (Lc[2][0] - Lc[0][2]);
         double* q = &h.hgq[12 * e];
@@ -455,8 +458,7 @@ void hexa_forces(const Model& m, State& s) {
     }
     h.modulus[e] = modulus;
     // Stable step with the viscosity: l / (Q + sqrt(Q^2 + c^2)) (= l / c without it).
-    const double c2 = std::max(modulus, hg_modulus) / rho0;
-    h.elem_dt[e] = len / (qv + std::sqrt(qv * qv + c2));
+    h.elem_dt[e] = len / (qv + std::sqrt(qv * qv + c * c));
   }
   // Serial: failure check (delete or abort), energies and mass scaling in element order; then the
   // node gather. A deleted element stays in the gather with a zero force buffer; its nodal mass is

@@ -6,9 +6,11 @@ foam's tangent, the work splits exactly into the stored energy and a term in dk:
     Q du = d(Q^2 / 2k) + Q^2 dk / (2 k^2)
 
 so a stiffness that falls (a mode loaded while the foam is compacted and stiff, unloaded once it is
-soft) releases energy the mode never received: the GV impactor runs showed part hourglass energies
-down to -110 J (issue 5). The kernel lets k follow the tangent upwards only; then dk >= 0 and the
-hourglass work is at least Q^2 / 2k >= 0 at every instant.
+soft) with Q kept releases energy the mode never received: the GV impactor runs showed part hourglass
+energies down to -110 J (issue 5). The kernel scales the stored forces with the stiffness when it
+falls (Q <- Q k / k_old, as a total form Q = k u would), which dissipates that share of the stored
+energy instead; while k rises dk >= 0. Either way the hourglass work stays >= Q^2 / 2k >= 0. (The old
+kernel gave -8.6 mJ here.)
 
 The case: a 10 mm foam cube, bottom fixed, its top nodes (1 g each) thrown down at 10 mm/ms so that
 the foam compacts into its stiff third slope and rebounds, with an x-velocity of +-1 mm/ms by the

@@ -34,7 +34,7 @@ struct HexaState {
   std::vector<double> mass;        // (ne,) kg, physical
   std::vector<double> mass_added;  // (ne,) kg, added by mass scaling
   std::vector<double> hgq;         // (ne, 4, 3) kN, hourglass generalised forces (stiffness form)
-  std::vector<double> hgk;         // (ne,) kN/mm, hourglass stiffness so far (never decreases)
+  std::vector<double> hgk;         // (ne,) kN/mm, hourglass stiffness of the last step
   std::vector<double> modulus;     // (ne,) GPa, current wave modulus (foam: its tangent)
   std::vector<double> elem_dt;     // (ne,) ms, stable step at the last force evaluation
   std::vector<double> fbuf;        // (ne, 8, 3) kN, internal + hourglass nodal forces
