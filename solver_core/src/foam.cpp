@@ -28,7 +28,8 @@ double foam_curve(const MaterialModel& mm, int64_t mat, double ec, double* slope
   return s2 + T3 * d;
 }
 
-double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], double sig[6], double& wmax) {
+double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], double sig[6], double& wmax,
+                   double* loading_slope) {
   using Eigen::Matrix3d;
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Fm(F);
   const double J = Fm.determinant();
@@ -64,9 +65,10 @@ double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], doub
     h = std::pow(r, pexp);
     dh_scale = r > 0.0 ? pexp * h / W : 0.0;  // dh/dW
   }
-  double tangent = T1;
+  double tangent = T1, loading = T1;
   for (int i = 0; i < 3; ++i) {
     if (lam[i] < 1.0) {
+      loading = std::max(loading, slope[i]);
       // d(h f)/de = h f' + f dh/dW dW/de with dW/de = f.
       tangent = std::max(tangent, h * slope[i] + dh_scale * Tn[i] * Tn[i]);
       Tn[i] *= h;
@@ -81,6 +83,7 @@ double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], doub
   sig[3] = s(0, 1);
   sig[4] = s(1, 2);
   sig[5] = s(2, 0);
+  if (loading_slope) *loading_slope = loading;
   return tangent;
 }
 

@@ -320,6 +320,7 @@ void hexa_forces(const Model& m, State& s) {
     double Lc[3][3];
     vel_grad(v, B, Lc);
     double modulus = wave_modulus_solid(mm, mat);
+    double hg_modulus = modulus;  // GPa, the modulus that scales the hourglass stiffness
     const int64_t ip0 = h.ip_ptr[e];
     if (mm.part_hexa_form[p] == 1) {
       double* sg = &h.sig[6 * ip0];
@@ -329,7 +330,7 @@ void hexa_forces(const Model& m, State& s) {
       if (type == kMatFoam) {
         double F[9];
         deformation_gradient(x, &h.grad0[24 * ip0], F);
-        modulus = foam_stress(mm, mat, F, sg, h.hist[ip0]);
+        modulus = foam_stress(mm, mat, F, sg, h.hist[ip0], &hg_modulus);
       } else {
         jaumann(Lc, dt, sg);
         solid_update(mm, mat, de, sg, h.hist[ip0]);
@@ -350,16 +351,19 @@ void hexa_forces(const Model& m, State& s) {
         // element's hourglass-mode stiffness for every nu; with lambda + 2 mu and no 1/8 it was
         // 2.4-13x stiffer than the fully integrated element (review R1).
         //
-        // The stiffness follows the foam's tangent and the element's size, down as well as up. In the
+        // For the foam the modulus is the loading curve's slope at the current strain (T1 at least),
+        // not the tangent of the step: the unloading law's tangent (h = (W/Wmax)^(AB/(1-AB)), 19th
+        // power for AB = 0.95) spikes and collapses within a few steps, and a hourglass stiffness
+        // that followed it chattered (FCR impactor case 2 broke its energy balance at 12.6 ms).
+        // The stiffness moves with the strain and the element's size, down as well as up. In the
         // rate form dQ = k du the work Q du equals d(Q^2 / 2k) + Q^2 dk / 2k^2: while k rises the work
-        // is at least the stored Q^2 / 2k. A k that falls with Q kept (a mode loaded on the stiff
-        // compacted tangent, unloaded on the soft one) released energy the mode never received: part
-        // hourglass energies of -110 J in the GV impactor runs (issue 5). So when k falls the stored
-        // forces fall with it, Q <- Q k / k_old, as in a total form Q = k u: the stored energy drops by
-        // the factor k / k_old and that share is dissipated, never returned. The work stays >= 0.
-        // (A stiffness that may only rise locks the modes of a foam on its plateau: the bonnet-lead
-        // foam, T2 = T3 ~ 0, reached 42 % hourglass energy in FCR impactor case 5.)
-        const double k = hgc * hourglass_shear_modulus(mm, mat, modulus) * vol * bb / (3.0 * 8.0);
+        // is at least the stored Q^2 / 2k. A k that falls with Q kept (a mode loaded stiff, unloaded
+        // soft) released energy the mode never received: part hourglass energies of -110 J in the GV
+        // impactor runs (issue 5). So when k falls the stored forces fall with it, Q <- Q k / k_old,
+        // as in a total form Q = k u: that share of the stored energy is dissipated, never returned,
+        // and the work stays >= 0. (A stiffness that may only rise locked the modes of the bonnet-lead
+        // foam: FCR impactor case 5 reached 42 % hourglass energy.)
+        const double k = hgc * hourglass_shear_modulus(mm, mat, hg_modulus) * vol * bb / (3.0 * 8.0);
         const double k_old = h.hgk[e];
         h.hgk[e] = k;
         if (k < k_old) {

@@ -26,6 +26,9 @@ double foam_curve(const MaterialModel& mm, int64_t mat, double ec, double* slope
 // Cauchy stress (6: xx yy zz xy yz zx, GPa) from the deformation gradient F (3x3, row-major,
 // F_ij = dx_i / dX_j). wmax: history (updated). Returns the current tangent modulus for the
 // stable step (GPa, at least T1).
-double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], double sig[6], double& wmax);
+// `loading_slope` (optional): the loading curve's largest slope at the current principal strains (T1 at
+// least), the material's stiffness without the steep hysteresis of the unloading law.
+double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], double sig[6], double& wmax,
+                   double* loading_slope = nullptr);
 
 }  // namespace pedcert

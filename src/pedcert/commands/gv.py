@@ -358,7 +358,7 @@ def _negative_hourglass(channels: dict, part_ids, e0: float, floor: float = 0.01
 
     A stiffness-form hourglass stores non-negative energy; a negative part total is energy the
     control released (a rate form whose stiffness falls with the foam's tangent did, until the kernel
-    held the stiffness at its largest value; the check stays as a guard)."""
+    scaled the stored forces with a falling stiffness; the check stays as a guard)."""
     low = []
     for k, pid in enumerate(part_ids):
         ch = channels.get(f"part_{k}_hourglass")
