@@ -153,3 +153,29 @@ def test_flesh_parts_are_deleted_when_inverted(deck, model):
     compiled, rep = compile_deck(own)
     table = next(s for s in compiled.stages if type(s).__name__ == "MaterialTable")
     assert {rep.part_ids[k] for k, p in enumerate(table.parts) if p.erode} == flesh
+
+
+def test_load_case_takes_the_decks_control_solid_and_names_its_errors(tmp_path):
+    """pedcert run takes the deck's one *CONTROL_SOLID (its PSFAIL parts go to the master's joined set);
+    a second one, or a PSFAIL set the deck does not define, is an error naming the file and line."""
+    from pedcert.deck import DeckError
+    from pedcert.loadcase.pedestrian_input import load_pedestrian
+    from pedcert.pedestrian.deck_export import FLESH_SET_ID
+
+    ped = load_pedestrian()
+    assert ped.control_solid is not None and int(ped.control_solid["psfail"]) == FLESH_SET_ID
+    assert len(ped.psfail_parts) == 13
+    assert not [r for r in ped.deck.setup if r.keyword == "CONTROL_SOLID"]
+    text = reference_file(*DECK).read_text(encoding="latin-1")
+    two = tmp_path / "two.k"
+    two.write_text(
+        text.replace("*END", f"*CONTROL_SOLID\n{0:10d}{0:10d}{4:10d}{1:10d}{FLESH_SET_ID:10d}\n*END")
+    )
+    with pytest.raises(DeckError, match=r"two\.k:\d+: \*CONTROL_SOLID: a second \*CONTROL_SOLID"):
+        load_pedestrian(two)
+    card = f"{0:10d}{0:10d}{4:10d}{1:10d}{FLESH_SET_ID:10d}"
+    assert text.count(card) == 1
+    bad = tmp_path / "bad.k"
+    bad.write_text(text.replace(card, f"{0:10d}{0:10d}{4:10d}{1:10d}{77:10d}"))
+    with pytest.raises(DeckError, match=r"bad\.k:\d+: \*CONTROL_SOLID: PSFAIL: part set 77 is not defined"):
+        load_pedestrian(bad)
