@@ -29,11 +29,12 @@ PROBE_MM = (20.0, 40.0, 60.0)  # deflections at which the loading force is compa
 
 
 def read_curve(path: Path) -> dict[str, np.ndarray]:
-    """{'loading': (n, 2), 'unloading': (m, 2)} deflection mm, force kN from a *_fd.csv."""
+    """{'loading': (n, 2), 'unloading': (m, 2), ...} deflection mm, force kN from a *_fd.csv (also the
+    CFC-filtered loading, phase 'loading_cfc<class>', when the run wrote it)."""
     rows: dict[str, list[tuple[float, float]]] = {"loading": [], "unloading": []}
     with path.open() as f:
         for row in csv.DictReader(line for line in f if not line.startswith("#")):
-            rows[row["phase"]].append((float(row["deflection_mm"]), float(row["force_kN"])))
+            rows.setdefault(row["phase"], []).append((float(row["deflection_mm"]), float(row["force_kN"])))
     return {k: np.array(v) for k, v in rows.items()}
 
 
