@@ -124,6 +124,7 @@ def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None,
         for g in (*FORCE_GROUPS, *EXTRA_FORCES)
         if g in cm.force_channels
     }
+    deleted_ped, deleted_veh = (_deleted_mass(cm, ch, pedestrian=p) for p in (True, False))
     k_hc = cm.sensor_index["HC"]
     a = h.node_a[:, k_hc, :]
     v = h.node_v[:, k_hc, :]
@@ -144,7 +145,7 @@ def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None,
         head=head,
         energy=energy,
         added_mass_kg=np.asarray(ch["added_mass"], float),
-        deleted_mass_kg=_deleted_mass(cm, ch, pedestrian=True),
+        deleted_mass_kg=deleted_ped,
         timestep_ms=np.asarray(ch["timestep"], float),
         vehicle_x_mm=vx_disp,
         vehicle_vx=np.asarray(vvx, float),
@@ -160,7 +161,7 @@ def case_result(cm: CaseModel, h: KernelHistory, threshold: float | None = None,
     if "hexa_eroded" in ch and float(ch["hexa_eroded"][-1]) > 0:
         # *CONTROL_SOLID PSFAIL: inverted solids were deleted instead of stopping the run
         k = int(np.argmax(np.asarray(ch["hexa_eroded"]) > 0))
-        ped, veh = (float(_deleted_mass(cm, ch, pedestrian=p)[-1]) for p in (True, False))
+        ped, veh = float(deleted_ped[-1]), float(deleted_veh[-1])
         notes.append(
             f"{int(ch['hexa_eroded'][-1])} {DELETED_SOLIDS_NOTE}, "
             f"{1e3 * float(ch['hexa_eroded_mass'][-1]):.1f} g (pedestrian {1e3 * ped:.1f} g, vehicle "

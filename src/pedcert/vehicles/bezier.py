@@ -90,9 +90,17 @@ class Bezier:
         p = self(np.linspace(0.0, 1.0, n + 1))
         return float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
 
+    def arc_table(self, fine: int = 2000) -> tuple[np.ndarray, np.ndarray]:
+        """(cumulative arc length mm, Bezier parameter) at fine + 1 points of a fine polyline."""
+        s = np.linspace(0.0, 1.0, fine + 1)
+        return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self(s), axis=0), axis=1))]), s
+
     def arc_parameters(self, n: int, fine: int = 2000) -> np.ndarray:
         """n + 1 parameters splitting the curve into n pieces of equal arc length."""
-        s = np.linspace(0.0, 1.0, fine + 1)
-        p = self(s)
-        cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+        cum, s = self.arc_table(fine)
         return np.interp(np.linspace(0.0, cum[-1], n + 1), cum, s)
+
+    def parameter_at_arc_fraction(self, u, fine: int = 2000) -> np.ndarray:
+        """Bezier parameters at the fractions ``u`` in [0, 1] of the arc length (a point curve: u)."""
+        cum, s = self.arc_table(fine)
+        return np.interp(u, cum / cum[-1] if cum[-1] > 0 else s, s)

@@ -34,7 +34,6 @@ readings pedcert takes, drawn by `pedcert gv show --plot`):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 
@@ -54,16 +53,6 @@ class CurveSurface:
     top_ld: Bezier  # in (x, y), from (LdMx, 0) to (LdEx, LdEy), at z = LdMz
     top_tr: Bezier  # in (x, y), from (TrMx, 0) to (TrEx, TrEy), at z = TrMz
 
-    @cached_property
-    def _arc_tables(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
-        """(arc-length fraction, Bezier parameter) of each top-view curve on a fine polyline."""
-        out = []
-        for top in (self.top_ld, self.top_tr):
-            t = np.linspace(0.0, 1.0, 2001)
-            cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(top(t), axis=0), axis=1))])
-            out.append((cum / cum[-1] if cum[-1] > 0 else t, t))
-        return out[0], out[1]
-
     def point(self, s, v) -> np.ndarray:
         """Surface points (..., 3) for broadcastable arrays s (midsection Bezier parameter) and v
         (arc-length fraction of the top-view curves), both in [0, 1]."""
@@ -71,9 +60,8 @@ class CurveSurface:
         shape = s.shape
         s, v = s.ravel(), v.ravel()
         c = self.mid(s)
-        (f_ld, t_ld), (f_tr, t_tr) = self._arc_tables
-        d_ld = self.top_ld(np.interp(v, f_ld, t_ld)) - self.top_ld.ctrl[0]
-        d_tr = self.top_tr(np.interp(v, f_tr, t_tr)) - self.top_tr.ctrl[0]
+        d_ld = self.top_ld(self.top_ld.parameter_at_arc_fraction(v)) - self.top_ld.ctrl[0]
+        d_tr = self.top_tr(self.top_tr.parameter_at_arc_fraction(v)) - self.top_tr.ctrl[0]
         w = s[:, None]
         lateral = (1.0 - w) * d_ld + w * d_tr
         out = np.column_stack([c[:, 0] + lateral[:, 0], lateral[:, 1], c[:, 1]])
