@@ -14,7 +14,8 @@ Mapping (mm, ms, kg; kN, GPa, kN*mm = N*m):
   node, N2 = N1 + ARM e1 (flexion axis), N3 = N1 + ARM e2 (lateral bending axis), DIR = X, both extra
   nodes on the parent; so PHI, THETA, PSI are flexion, lateral bending, torsion (model.Joint.axes);
 * soft flesh (issue 7): per segment with a flesh layer a deformable part (id FLESH_PART_BASE + part id) of
-  hexahedra between the rigid bone shells and the skin (*SECTION_SOLID ELFORM 2, *MAT_LOW_DENSITY_FOAM with
+  hexahedra between the rigid bone shells and the skin (*SECTION_SOLID ELFORM 1 with *HOURGLASS IHQ 4,
+  QM 0.1, *MAT_LOW_DENSITY_FOAM with
   the soft-tissue table's loading curve, nominal stress GPa vs strain, *DEFINE_CURVE FLESH_CURVE_BASE + part
   id; HU from the table, E = the curve's first slope). The rigid part's *PART_INERTIA is the de Leva segment
   minus the flesh's skin-node masses (pedcert.pedestrian.flesh). The contact surface is a skin part
@@ -49,7 +50,15 @@ SKIN_DENSITY = 1.0e-9  # kg/mm^3; assumption: a massless carrier (0.1 g over the
 SKIN_MID = 2  # the one *MAT_NULL
 CONTACT_SET_ID = 5  # part set CONTACT: the skin parts and the rigid parts without flesh
 FLESH_SET_ID = 6  # part set FLESH: the flesh parts, *CONTROL_SOLID PSFAIL (inverted flesh is deleted)
-FLESH_ELFORM = 2  # fully integrated 2x2x2 (kernel foam form 2): resists a crushed corner, see README
+# One-point hexahedra with the kernel's Flanagan-Belytschko stiffness hourglass (form 1; issue 17: the
+# fully integrated form 2 cost 8 foam updates per element, about 3/4 of a load-case step). Form 2 was
+# chosen when a one-point flesh corner crushed to zero volume in FCR40 at 9.3 ms; with the hourglass
+# stiffness that follows the foam's loading slope (ece3471) and PSFAIL as the guard the twelve cases
+# run through (README "Running the twelve load cases", flesh table in reference_data/pedestrian).
+FLESH_ELFORM = 1
+FLESH_HOURGLASS_ID = 3  # *HOURGLASS IHQ 4 (stiffness form), QM 0.1: the kernel's form, written so LS-DYNA
+FLESH_HOURGLASS_IHQ = 4  # runs the flesh with the same control (LS-DYNA's default for ELFORM 1 is IHQ 1,
+FLESH_HOURGLASS_QM = 0.1  # viscous); QM 0.1 is LS-DYNA's default coefficient
 JOINT_NODE_BASE = 200000  # joint j: nodes 200000 + 10 j + 1 (parent), + 2 (child), + 3, + 4 (axes)
 LANDMARK_NODE_BASE = 300000
 JOINT_CURVE_BASE = 2000
@@ -203,6 +212,7 @@ def pedestrian_deck(model: PedestrianModel):
     d.add("SECTION_SHELL", secid=1, t1=1.0, t2=1.0, t3=1.0, t4=1.0)
     d.add("MAT_RIGID", mid=1, ro=RIGID_DENSITY, e=RIGID_MODULUS, pr=0.3)
     d.add("SECTION_SOLID", secid=2, elform=FLESH_ELFORM)
+    d.add("HOURGLASS_TITLE", title="flesh", hgid=FLESH_HOURGLASS_ID, ihq=FLESH_HOURGLASS_IHQ, qm=FLESH_HOURGLASS_QM)
     t = SKIN_THICKNESS
     d.add("SECTION_SHELL", secid=3, t1=t, t2=t, t3=t, t4=t)
     d.add("MAT_NULL", mid=SKIN_MID, ro=SKIN_DENSITY)
@@ -256,7 +266,7 @@ def pedestrian_deck(model: PedestrianModel):
             hu=float(tissue.hu),
             shape=1.0,
         )
-        d.add_part(fid, f"{seg.name} flesh", secid=2, mid=fid)
+        d.add_part(fid, f"{seg.name} flesh", secid=2, mid=fid, hgid=FLESH_HOURGLASS_ID)
         sid = SKIN_PART_BASE + pid
         skin_ids = pid * NODE_BASE + SKIN_OFFSET + 1 + seg.quads
         d.add_shells(pid * NODE_BASE + SKIN_SHELL_OFFSET + 1 + np.arange(len(seg.quads)), sid, skin_ids)
