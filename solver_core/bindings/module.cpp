@@ -129,6 +129,13 @@ py::dict inspect_py(const py::dict& fields) {
   out["dt0"] = s.dt;
   out["stable_dt"] = stable_dt(m, s);
   out["channels"] = s.rec.names;
+  // Per element at t = 0: the physical stable step (ms, before mass scaling and TSSFAC; inf for null
+  // and rigid elements) and the mass scaling added (kg); per node the added mass (kg).
+  out["shell_elem_dt"] = as_array(s.shell.elem_dt, {py::ssize_t(s.shell.elem_dt.size())});
+  out["shell_mass_added"] = as_array(s.shell.mass_added, {py::ssize_t(s.shell.mass_added.size())});
+  out["hexa_elem_dt"] = as_array(s.hexa.elem_dt, {py::ssize_t(s.hexa.elem_dt.size())});
+  out["hexa_mass_added"] = as_array(s.hexa.mass_added, {py::ssize_t(s.hexa.mass_added.size())});
+  out["node_mass_added"] = as_array(s.node_mass_added, {py::ssize_t(s.node_mass_added.size())});
   return out;
 }
 

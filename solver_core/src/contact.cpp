@@ -204,6 +204,8 @@ static void setup_pass(const Model& m, ContactPass& p, int64_t iface, int side) 
   p.N_prev.assign(4 * nc, 0.0);
   p.seg_prev.assign(nc, -1);
   p.gap.assign(nc, 0.0);
+  p.nrm_prev.assign(3 * nc, 0.0);
+  p.gap_prev.assign(nc, 0.0);
   p.kmin_over_m.assign(nc, 0.0);
   p.fel.assign(nc, 0.0);
   p.gap_last.assign(nc, 0.0);

@@ -301,9 +301,14 @@ inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1]
 void contact_detect_pass(const Model& m, const State& s, ContactState& cs, ContactPass& p) {
   const ContactModel& c = m.contact;
   const int64_t ns = int64_t(p.slave.size());
-  p.seg_prev = p.seg;
-  p.N_prev = p.N;
-  const std::vector<double> nrm_prev = p.nrm, gap_prev = p.gap;
+  // Last cycle's results become the "previous" buffers by swapping (every row of seg, seg_pos, N, nrm
+  // and gap is written below, so the swapped-in old arrays need no clearing): no copy, no allocation.
+  p.seg_prev.swap(p.seg);
+  p.N_prev.swap(p.N);
+  p.nrm_prev.swap(p.nrm);
+  p.gap_prev.swap(p.gap);
+  const std::vector<double>& nrm_prev = p.nrm_prev;
+  const std::vector<double>& gap_prev = p.gap_prev;
 #ifdef PEDCERT_OPENMP
 #pragma omp parallel for schedule(static) if (ns > 512)  // small passes: threads cost more than they save
 #endif

@@ -95,8 +95,8 @@ void contact_resolve_pass(const Model& m, State& s, ContactState& cs, ContactPas
   const bool soft = c.param(i, kSoft) != 0.0;
   const double sfs = c.param(i, kSfs), pen_scale = c.param(i, kPenScale);
   const double dt_c = cs.dt_c, dt_prev = s.dt_prev;
-  p.work.assign(nc, 0.0);
-  p.stored.assign(nc, 0.0);
+  p.work.resize(nc);  // every row is written below (no clearing)
+  p.stored.resize(nc);
   double* work = p.work.data();
   double* stored = p.stored.data();
   // Mass shares and half weights of eq. 6 (contact.hpp), from this cycle's contacts, serially.
@@ -131,6 +131,7 @@ void contact_resolve_pass(const Model& m, State& s, ContactState& cs, ContactPas
     rel_velocity(e, &p.N[4 * q], vrel);
     rel_velocity(p.seg_prev[q], &p.N_prev[4 * q], vrel_prev);
     double fnew[3] = {0.0, 0.0, 0.0};
+    stored[q] = 0.0;
     p.kmin_over_m[q] = 0.0;
     double m2 = 0.0, wp = 1.0;  // segment mass share, pass weight
     if (e >= 0) {

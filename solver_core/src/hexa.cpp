@@ -30,6 +30,11 @@ const double ETA[8] = {-1, -1, 1, 1, -1, -1, 1, 1};
 const double ZETA[8] = {-1, -1, -1, -1, 1, 1, 1, 1};
 const int FACE[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 const double INF = std::numeric_limits<double>::infinity();
+// Hourglass base vectors h_alpha (Flanagan & Belytschko 1981): xi eta, eta zeta, zeta xi, xi eta zeta.
+const double HV[4][8] = {{1, -1, 1, -1, 1, -1, 1, -1},
+                         {1, 1, -1, -1, -1, -1, 1, 1},
+                         {1, -1, -1, 1, -1, 1, 1, -1},
+                         {-1, 1, -1, 1, 1, -1, 1, -1}};
 
 inline void cross(const double a[3], const double b[3], double c[3]) {
   c[0] = a[1] * b[2] - a[2] * b[1];
@@ -375,12 +380,10 @@ void hexa_forces(const Model& m, State& s) {
         double* q = &h.hgq[12 * e];
         double dwh = 0.0;
         for (int al = 0; al < 4; ++al) {
-          double hv[8], hx[3] = {0, 0, 0}, gam[8], qd[3] = {0, 0, 0};
-          for (int a = 0; a < 8; ++a) {
-            hv[a] = al == 0 ? XI[a] * ETA[a] : al == 1 ? ETA[a] * ZETA[a] : al == 2 ? ZETA[a] * XI[a]
-                                                                                    : XI[a] * ETA[a] * ZETA[a];
+          const double* hv = HV[al];
+          double hx[3] = {0, 0, 0}, gam[8], qd[3] = {0, 0, 0};
+          for (int a = 0; a < 8; ++a)
             for (int i = 0; i < 3; ++i) hx[i] += hv[a] * x[a][i];
-          }
           for (int a = 0; a < 8; ++a) {
             gam[a] = hv[a] - (hx[0] * B[a][0] + hx[1] * B[a][1] + hx[2] * B[a][2]);
             for (int i = 0; i < 3; ++i) qd[i] += gam[a] * v[a][i];
@@ -484,13 +487,13 @@ void hexa_forces(const Model& m, State& s) {
       throw KernelError(o.str());
     }
   double wi = 0.0, wh = 0.0, dtmin = INF;
+  PartEnergySum part_sum{s.material};
   for (int64_t e = 0; e < ne; ++e) {
     if (h.skip[e]) continue;
     const int64_t p = hm.elem_part[e];
     wi += h.dw_int[e];
     wh += h.dw_hg[e];
-    s.material.part_internal[p] += h.dw_int[e];
-    s.material.part_hourglass[p] += h.dw_hg[e];
+    part_sum.add(p, h.dw_int[e], h.dw_hg[e]);
     if (!std::isfinite(h.elem_dt[e])) continue;
     const double dt_e = scale_element_mass(h.elem_dt[e], h.mass[e], h.mass_added[e], m.control.tssfac,
                                            m.control.dt_mass_scale, &hm.elem_node[8 * e], 8, s);
@@ -499,6 +502,7 @@ void hexa_forces(const Model& m, State& s) {
       h.dt_min_elem = e;
     }
   }
+  part_sum.finish();
   s.energy.internal += wi;
   s.energy.hourglass += wh;
   h.dt_min = dtmin;

@@ -344,13 +344,13 @@ void shell_forces(const Model& m, State& s) {
       throw KernelError(o.str());
     }
   double wi = 0.0, wh = 0.0, dtmin = INF;
+  PartEnergySum part_sum{s.material};
   for (int64_t e = 0; e < ne; ++e) {
     if (h.skip[e]) continue;
     const int64_t p = sm.elem_part[e];
     wi += h.dw_int[e];
     wh += h.dw_hg[e];
-    s.material.part_internal[p] += h.dw_int[e];
-    s.material.part_hourglass[p] += h.dw_hg[e];
+    part_sum.add(p, h.dw_int[e], h.dw_hg[e]);
     if (!std::isfinite(h.elem_dt[e])) continue;
     const int64_t* nd = &sm.elem_node[4 * e];
     const int nn = is_triangle(nd) ? 3 : 4;
@@ -369,6 +369,7 @@ void shell_forces(const Model& m, State& s) {
           s.node_rot_inertia[nd[a]] += rot_inertia_factor(area, t) * (h.mass_added[e] - before) / nn;
     }
   }
+  part_sum.finish();
   s.energy.internal += wi;
   s.energy.hourglass += wh;
   h.dt_min = dtmin;

@@ -142,6 +142,8 @@ struct ContactPass {
   std::vector<double> N_prev;          // (., 4) last cycle's, for the work of a released pair
   std::vector<int64_t> seg_prev;       // (.,)
   std::vector<double> gap;             // (.,) mm, gap (negative: penetration), 0 if none
+  std::vector<double> nrm_prev;        // (., 3) last cycle's nrm (swapped with nrm each detection)
+  std::vector<double> gap_prev;        // (.,) mm, last cycle's gap
   std::vector<double> kmin_over_m;     // (.,) 1/ms^2, k/m* of the active pair (stable step)
   std::vector<double> fel;             // (.,) kN, elastic normal force (incremental, see contact_force.cpp)
   std::vector<double> gap_last;        // (.,) mm, gap of the last evaluation

@@ -60,6 +60,32 @@ struct MaterialState {
   std::vector<int64_t> col_internal, col_hourglass;  // (np,) recorder columns, -1 if not recorded
 };
 
+// Adds element energies to the per-part sums in element order, keeping the running sum of the current
+// part in a register (the same additions in the same order as `part_internal[p] += dw`, without the
+// store-to-load chain through memory on every element). The sums are written back on a part change
+// and by finish().
+struct PartEnergySum {
+  MaterialState& ms;
+  int64_t part = -1;
+  double internal = 0.0, hourglass = 0.0;
+  void add(int64_t p, double dw_int, double dw_hg) {
+    if (p != part) {
+      finish();
+      part = p;
+      internal = ms.part_internal[p];
+      hourglass = ms.part_hourglass[p];
+    }
+    internal += dw_int;
+    hourglass += dw_hg;
+  }
+  void finish() {
+    if (part < 0) return;
+    ms.part_internal[part] = internal;
+    ms.part_hourglass[part] = hourglass;
+    part = -1;
+  }
+};
+
 void material_load(const FieldMap& f, Model& m);
 void material_init(const Model& m, State& s);
 void material_record(const Model& m, State& s);

@@ -145,6 +145,7 @@ class CaseModel:
     pedestrian_rows: np.ndarray  # kernel node rows of the pedestrian
     pedestrian_body_mass: float  # kg, the pedestrian's rigid bodies
     vehicle_part_rows: tuple[int, ...] = ()  # kernel part rows of the vehicle (the others: pedestrian)
+    part_ids: tuple[int, ...] = ()  # deck part id of each kernel part row
     counts: dict[str, int] = field(default_factory=dict)
     landmarks: dict[str, np.ndarray] = field(default_factory=dict)
     geometry: object = None  # the VehicleGeometry (for WAD)
@@ -256,6 +257,7 @@ def assemble_case(
         pedestrian_rows=ped_rows,
         pedestrian_body_mass=ped_body_mass,
         vehicle_part_rows=tuple(k for k, pid in enumerate(rep.part_ids) if pid in veh_parts),
+        part_ids=tuple(int(p) for p in rep.part_ids),
         counts=counts,
         landmarks=landmarks,
         geometry=geo,
