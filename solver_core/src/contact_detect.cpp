@@ -313,6 +313,17 @@ void contact_detect_pass(const Model& m, const State& s, ContactState& cs, Conta
 #pragma omp parallel for schedule(static) if (ns > 512)  // small passes: threads cost more than they save
 #endif
   for (int64_t q = 0; q < ns; ++q) {
+    if (p.cand_ptr[q] == p.cand_ptr[q + 1]) {  // no candidate segment: no contact in either slot
+      for (int sl = 0; sl < kSlots; ++sl) {
+        const int64_t row = sl * ns + q;
+        p.seg[row] = -1;
+        p.seg_pos[row] = -1;
+        p.gap[row] = 0.0;
+        for (int a = 0; a < 4; ++a) p.N[4 * row + a] = 0.0;
+        for (int kk = 0; kk < 3; ++kk) p.nrm[3 * row + kk] = 0.0;
+      }
+      continue;
+    }
     const double* x = &s.node_x[3 * p.slave[q]];
     const double* v = &s.node_v[3 * p.slave[q]];
     const double vs = std::sqrt(dot3(v, v));

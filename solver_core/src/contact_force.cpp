@@ -114,6 +114,14 @@ void contact_resolve_pass(const Model& m, State& s, ContactState& cs, ContactPas
   for (int64_t q = 0; q < nc; ++q) {
     const int64_t node = p.slave[q % ns], e = p.seg[q];
     double* F = &p.f[3 * q];
+    if (e < 0 && p.seg_prev[q] < 0) {  // no pair this cycle or the last: no force, no work (as below)
+      work[q] = 0.0;
+      stored[q] = 0.0;
+      p.kmin_over_m[q] = 0.0;
+      p.fel[q] = 0.0;
+      for (int kk = 0; kk < 3; ++kk) p.ft[3 * q + kk] = p.f_prev[3 * q + kk] = F[kk] = 0.0;
+      continue;
+    }
     // Relative velocities v^{n-1/2} of the slave against its segment point of this cycle
     // (vrel) and of last cycle (vrel_prev): each force is paired with the motion of its own
     // pair in the work integral, so a change of segment or of projection point neither

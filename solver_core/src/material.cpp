@@ -169,6 +169,18 @@ void solid_update(const MaterialModel& mm, int64_t mat, const double de[6], doub
   if (t == kMatPlastic) radial_return(mm, mat, mu, sig, ep);
 }
 
+double shell_point_tangent_ratio(const MaterialModel& mm, int64_t mat, const double sig[5], double ep) {
+  if (mm.type[mat] != kMatPlastic || !(ep > 0.0)) return 1.0;
+  double hslope = 0.0;
+  const double sy = yield_stress(mm, mat, ep, &hslope);
+  const double q2 = sig[0] * sig[0] + sig[1] * sig[1] - sig[0] * sig[1] + 3.0 * sig[2] * sig[2];
+  // On the yield surface (the radial return leaves q = sy to its plane-stress iteration's tolerance):
+  // the elastic-plastic tangent; inside it (unloading) the point is elastic.
+  if (q2 < 0.998 * sy * sy) return 1.0;
+  const double E = mm.p(mat, kE);
+  return std::max(hslope, 0.0) / (E + std::max(hslope, 0.0));
+}
+
 void shell_update(const MaterialModel& mm, int64_t mat, const double de[5], double sig[5], double& ep) {
   const int64_t t = mm.type[mat];
   if (t == kMatNull) return;

@@ -148,6 +148,7 @@ void shell_init(const Model& m, State& s) {
   h.mass.assign(ne, 0.0);
   h.mass_added.assign(ne, 0.0);
   h.hgq.assign(5 * ne, 0.0);
+  h.hg_ratio.assign(2 * ne, 1.0);
   h.elem_dt.assign(ne, INF);
   h.fbuf.assign(12 * ne, 0.0);
   h.mbuf.assign(12 * ne, 0.0);
@@ -260,6 +261,9 @@ void shell_forces(const Model& m, State& s) {
       sg[4] = szx - wdt * syz;
     }
     double Nxx = 0, Nyy = 0, Nxy = 0, Mxx = 0, Myy = 0, Mxy = 0, Qxz = 0, Qyz = 0, dw = 0;
+    // Section tangent of a plastic shell relative to E: membrane sum w E_t/E / sum w, bending with z^2.
+    const bool plastic = mm.type[mat] == kMatPlastic;
+    double rm_num = 0.0, rm_den = 0.0, rb_num = 0.0, rb_den = 0.0;
     for (int k = 0; k < nip; ++k) {
       const double z = GP[nip - 1][k] * 0.5 * t, wz = GW[nip - 1][k] * 0.5 * t;
       double* sg = &h.sig[5 * (ip0 + k)];
@@ -276,6 +280,13 @@ void shell_forces(const Model& m, State& s) {
       Mxy += wz * z * sg[2];
       Qyz += wz * sg[3];
       Qxz += wz * sg[4];
+      if (plastic) {
+        const double r = shell_point_tangent_ratio(mm, mat, sg, h.hist[ip0 + k]);
+        rm_num += wz * r;
+        rm_den += wz;
+        rb_num += wz * z * z * r;
+        rb_den += wz * z * z;
+      }
     }
     h.dw_int[e] = A * dw;
     double fl[4][3], ml[4][3];
@@ -311,8 +322,26 @@ void shell_forces(const Model& m, State& s) {
       const double km = hgc * Em * t * A * bb / 8.0;
       const double kw = hgc * Em * t * t * t * bb / 12.0;
       const double kr = hgc * Em * t * t * t * A * bb / 192.0;
-      const double kk[5] = {km, km, kw, kr, kr};
       double* Q = &h.hgq[5 * e];
+      // A plastic shell's hourglass stiffness follows its section's current tangent (issue 21: with
+      // the elastic modulus the modes of a yielding steel bonnet stayed 0.1 x 210 GPa stiff against a
+      // 0.355 GPa tangent and took 22 % of the impactor energy). When the tangent falls the stored
+      // forces fall with it (Q <- Q r / r_old, the foam's rule in hexa.cpp): that share of the stored
+      // energy is dissipated, never returned, so the hourglass work stays >= 0. Elastic shells and
+      // elastic states keep r = 1 exactly (the stiffness of before, bit for bit).
+      double rm = 1.0, rb = 1.0;
+      if (plastic) {
+        rm = rm_den > 0.0 ? rm_num / rm_den : 1.0;
+        rb = rb_den > 0.0 ? rb_num / rb_den : rm;
+        double* ro = &h.hg_ratio[2 * e];
+        if (rm < ro[0])
+          for (int i : {0, 1}) Q[i] *= rm / ro[0];
+        if (rb < ro[1])
+          for (int i : {2, 3, 4}) Q[i] *= rb / ro[1];
+        ro[0] = rm;
+        ro[1] = rb;
+      }
+      const double kk[5] = {km * rm, km * rm, kw * rb, kr * rb, kr * rb};
       double dwh = 0.0;
       for (int i = 0; i < 5; ++i) {
         const double qn = Q[i] + kk[i] * dt * qd[i];

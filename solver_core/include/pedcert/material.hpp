@@ -101,6 +101,10 @@ void solid_update(const MaterialModel& mm, int64_t mat, const double de[6], doub
 // xx yy xy (tensor) and yz zx (engineering shear). Transverse shear stays elastic with kappa = 5/6.
 void shell_update(const MaterialModel& mm, int64_t mat, const double de[5], double sig[5], double& ep);
 
+// The current uniaxial tangent of a shell point relative to E (1 elastic; E_t / E = H / (E + H) on the
+// yield surface, H the yield curve's slope at ep): what the hourglass control of a plastic shell follows.
+double shell_point_tangent_ratio(const MaterialModel& mm, int64_t mat, const double sig[5], double ep);
+
 // Modulus for the CFL wave speed (GPa): solids 3K, shells E / (1 - nu); foam: T1 (see material.cpp).
 double wave_modulus_solid(const MaterialModel& mm, int64_t mat);
 double wave_modulus_shell(const MaterialModel& mm, int64_t mat);

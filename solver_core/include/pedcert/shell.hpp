@@ -34,6 +34,7 @@ struct ShellState {
   std::vector<double> mass;        // (ne,) kg, physical
   std::vector<double> mass_added;  // (ne,) kg
   std::vector<double> hgq;         // (ne, 5) hourglass generalised forces: x, y, z (kN), rx, ry (kN mm)
+  std::vector<double> hg_ratio;    // (ne, 2) last membrane / bending tangent ratio of the hourglass stiffness
   std::vector<double> elem_dt;     // (ne,) ms
   std::vector<double> fbuf;        // (ne, 4, 3) kN, nodal forces
   std::vector<double> mbuf;        // (ne, 4, 3) kN mm, nodal moments
