@@ -33,6 +33,7 @@ void nodes_init(const Model& m, State& s) {
   s.node_vn = m.node.v0;
   s.node_f.assign(n * 3, 0.0);
   s.node_a.assign(n * 3, 0.0);
+  s.node_terms.assign(n * 3, 0.0);
   s.node_mass = m.node.point_mass;
   s.node_mass_added.assign(n, 0.0);
   s.node_body.assign(n, -1);

@@ -20,11 +20,16 @@ static void compute_forces(const Model& m, State& s) {
   rigidwall_forces(m, s);
 }
 
-// Deformable nodes: a = f/m, fixed DOFs held, v^{n+1/2} = v^{n-1/2} + dt_avg a^n.
+// Deformable nodes: a = f/m, fixed DOFs held, v^{n+1/2} = v^{n-1/2} + dt_avg a^n. The nodes are updated
+// in parallel; each node's kinetic energy (translational, rotational) is kept in node_terms and summed
+// serially in node order, the order of the sequential loop, so the total is the same bit for bit.
 static void update_node_velocities(const Model& m, State& s) {
   const double dt_avg = 0.5 * (s.dt_prev + s.dt);
-  double kinetic = 0.0;
-  for (int64_t i = 0; i < m.node.n; ++i) {
+  const int64_t n = m.node.n;
+#ifdef PEDCERT_OPENMP
+#pragma omp parallel for schedule(static) if (n > 4096)
+#endif
+  for (int64_t i = 0; i < n; ++i) {
     if (s.node_body[i] >= 0) continue;
     const double mass = s.node_mass[i];
     double vn2 = 0.0;
@@ -44,7 +49,8 @@ static void update_node_velocities(const Model& m, State& s) {
     }
     // Total mass, as the integrator uses it, so the energy balance closes under mass scaling;
     // the added share is reported separately (added_mass channel).
-    kinetic += 0.5 * mass * vn2;
+    s.node_terms[3 * i] = 0.5 * mass * vn2;
+    s.node_terms[3 * i + 1] = 0.0;
     // Rotational DOFs of shell nodes: omega^{n+1/2} = omega^{n-1/2} + dt_avg M / I (isotropic
     // nodal inertia, so no gyroscopic term). Their kinetic energy counts, so the balance closes.
     const double inertia = s.node_rot_inertia[i];
@@ -61,24 +67,39 @@ static void update_node_velocities(const Model& m, State& s) {
         const double wn = s.step == 0 ? w_old : 0.5 * (w_old + s.node_omega[j]);
         wn2 += wn * wn;
       }
-      kinetic += 0.5 * inertia * wn2;
+      s.node_terms[3 * i + 1] = 0.5 * inertia * wn2;
     }
+  }
+  double kinetic = 0.0;
+  for (int64_t i = 0; i < n; ++i) {
+    if (s.node_body[i] >= 0) continue;
+    kinetic += s.node_terms[3 * i];
+    if (s.node_rot_inertia[i] > 0.0) kinetic += s.node_terms[3 * i + 1];
   }
   s.energy.kinetic = kinetic;
 }
 
-// x^{n+1} = x^n + dt v^{n+1/2}; the weight of deformable nodes does external work.
+// x^{n+1} = x^n + dt v^{n+1/2}; the weight of deformable nodes does external work (per-node terms summed
+// serially in node order, as above).
 static void update_node_positions(const Model& m, State& s) {
   const double* g = m.control.gravity;
-  double work = 0.0;
-  for (int64_t i = 0; i < m.node.n; ++i) {
+  const int64_t n = m.node.n;
+#ifdef PEDCERT_OPENMP
+#pragma omp parallel for schedule(static) if (n > 4096)
+#endif
+  for (int64_t i = 0; i < n; ++i) {
     if (s.node_body[i] >= 0) continue;
     const double mass = s.node_mass[i];  // the weight acts on the total mass (gravity_forces)
     for (int k = 0; k < 3; ++k) {
       const double dx = s.dt * s.node_v[3 * i + k];
       s.node_x[3 * i + k] += dx;
-      work += mass * g[k] * dx;
+      s.node_terms[3 * i + k] = mass * g[k] * dx;
     }
+  }
+  double work = 0.0;
+  for (int64_t i = 0; i < n; ++i) {
+    if (s.node_body[i] >= 0) continue;
+    for (int k = 0; k < 3; ++k) work += s.node_terms[3 * i + k];
   }
   s.energy.external_work += work;
 }

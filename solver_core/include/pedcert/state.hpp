@@ -34,6 +34,9 @@ struct State {
   std::vector<double> node_omega;        // (n, 3) rad/ms, angular velocity at the half step
   std::vector<double> node_moment;       // (n, 3) kN mm, total moment at t^n
   std::vector<double> node_rot_inertia;  // (n,) kg mm^2, isotropic nodal rotary inertia
+  // (n, 3) scratch of the node updates: per-node terms of the kinetic energy and the weight's work,
+  // computed in parallel and summed serially in node order (bit-identical for any thread count).
+  std::vector<double> node_terms;
 
   Energy energy;
   MaterialState material;  // per-part energies
