@@ -75,7 +75,12 @@ def check(
             landmarks_source=str(landmarks) if landmarks else "",
         )
     except (ValueError, OSError) as err:
-        typer.echo(f"pedcert check: {err}", err=True)
+        from pedcert.rules.pipeline import check_outputs
+        from pedcert.staging import mark_stale
+
+        stale = mark_stale(check_outputs(out, junit, json_path))
+        note = f" (earlier outputs renamed *.stale: {', '.join(p.name for p in stale)})" if stale else ""
+        typer.echo(f"pedcert check: {err}{note}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     for line in summary_lines(outputs.verdict):
         typer.echo(line)

@@ -55,10 +55,11 @@ def _channel_problem(case: CaseResult, channel: str, y: np.ndarray | None) -> tu
         return "missing_channel", f"channel {channel} missing"
     if y.shape[0] != case.n:
         return "shape", f"channel {channel} has {y.shape[0]} samples, time_ms has {case.n}"
-    bad = np.flatnonzero(~np.isfinite(y))
+    # A sample is a row: a sensor (n, 3) counts one bad sample per row, at that row's time.
+    bad = np.flatnonzero(~np.isfinite(y.reshape(y.shape[0], -1)).all(axis=1))
     if bad.size:
         t = float(np.asarray(case.time_ms)[bad[0]])
-        return "nan", f"channel {channel} has {bad.size} NaN/inf samples, first at t = {t:g} ms"
+        return "nan", f"channel {channel} has {bad.size} NaN/inf sample(s), first at t = {t:g} ms"
     return None
 
 
@@ -154,7 +155,9 @@ def _unit_problem(case: CaseResult, rs: RuleSet) -> list[Finding]:
     ext = float(rs.value("units.sensor_mm_min_extent"))
     for name, s in case.sensors.items():
         a = np.asarray(s, dtype=float)
-        if a.ndim == 2 and np.isfinite(a).any() and np.nanmax(np.abs(a)) < ext:
+        if a.ndim != 2 or a.shape[1] != 3 or not np.isfinite(a).any():
+            continue
+        if np.nanmax(np.abs(a)) < ext:
             out.append(
                 Finding(
                     case.case,
@@ -162,6 +165,32 @@ def _unit_problem(case: CaseResult, rs: RuleSet) -> list[Finding]:
                     "units",
                     f"|coordinates| never exceed {np.nanmax(np.abs(a)):.4g} (< {ext:g} mm) — "
                     "looks like metres, expected mm",
+                )
+            )
+            continue
+        # One axis in metres: z is the height above the ground, which every TB 024 sensor keeps
+        # above ext (the malleoli start near 70 mm); in the vehicle frame the head travels along x
+        # by hundreds of mm before its impact (the vehicle moves 30-50 km/h for HIT >= 86 ms, table 7).
+        z = a[:, 2]
+        if np.isfinite(z).any() and np.nanmax(np.abs(z)) < ext:
+            out.append(
+                Finding(
+                    case.case,
+                    f"sensors/{name}",
+                    "units",
+                    f"sensors/{name} z never exceeds {np.nanmax(np.abs(z)):.4g} (< {ext:g} mm) while "
+                    "the other axes do — looks like metres, expected mm",
+                )
+            )
+        x = a[:, 0]
+        if name == "HC" and np.isfinite(x).sum() > 1 and np.nanmax(x) - np.nanmin(x) < ext:
+            out.append(
+                Finding(
+                    case.case,
+                    f"sensors/{name}",
+                    "units",
+                    f"sensors/{name} x travels only {np.nanmax(x) - np.nanmin(x):.4g} (< {ext:g} mm) "
+                    "over the record — looks like metres, expected mm",
                 )
             )
     fmax = float(rs.value("units.force_kn_max"))

@@ -132,7 +132,15 @@ def load_corridor_set(name_or_file: str | Path) -> CorridorSet:
             meta[k] = str(fh.attrs[k])
         if "official" not in fh.attrs:
             raise ValueError(f"{path}: root attribute 'official' missing")
-        cs = CorridorSet(meta, bool(fh.attrs["official"]), path=path)
+        official = fh.attrs["official"]
+        # Only a real boolean: the string "no" (or 0) is truthy or ambiguous, and a self-built
+        # set must never read as official.
+        if not isinstance(official, bool | np.bool_):
+            raise ValueError(
+                f"{path}: root attribute 'official' must be a boolean (true/false), "
+                f"got {type(official).__name__} {official!r}"
+            )
+        cs = CorridorSet(meta, bool(official), path=path)
         if "cases" not in fh:
             raise ValueError(f"{path}: group /cases missing")
         for case, g in fh["cases"].items():

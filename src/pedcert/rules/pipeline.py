@@ -7,6 +7,7 @@ from pathlib import Path
 
 from pedcert.results.case import ResultSet
 from pedcert.rules.verdict import Verdict
+from pedcert.staging import Staged, mark_stale
 
 
 @dataclass
@@ -83,17 +84,35 @@ def check_and_report(
         "full": list(rs.hit_limits) == all_cases,
         "rule_set_cases": len(all_cases),
     }
+    # Every output is written under a temporary name and renamed only when all are written: a
+    # failed PDF or JUnit write leaves none of this run's files, and an output this run does not
+    # write (--no-pdf) is renamed *.stale rather than left to pass for this run's.
     out = Path(out)
-    files = {"verdict": write_json(verdict, out / "verdict.json")}
-    if html:
-        files["html"] = render_html(verdict, cset, out / "dossier.html")
-    if pdf:
-        files["pdf"] = render_pdf(verdict, cset, out / "dossier.pdf")
-    if junit is not None:
-        files["junit"] = write_junit(verdict, junit)
-    if json_path is not None:
-        files["json"] = write_json(verdict, json_path)
+    files: dict[str, Path] = {}
+    with Staged() as staged:
+        write_json(verdict, staged.path(out / "verdict.json"))
+        files["verdict"] = out / "verdict.json"
+        if html:
+            render_html(verdict, cset, staged.path(out / "dossier.html"))
+            files["html"] = out / "dossier.html"
+        if pdf:
+            render_pdf(verdict, cset, staged.path(out / "dossier.pdf"))
+            files["pdf"] = out / "dossier.pdf"
+        if junit is not None:
+            write_junit(verdict, staged.path(Path(junit)))
+            files["junit"] = Path(junit)
+        if json_path is not None:
+            write_json(verdict, staged.path(Path(json_path)))
+            files["json"] = Path(json_path)
+        staged.commit()
+    mark_stale(p for p in check_outputs(out) if p not in files.values())
     return CheckOutputs(verdict, files)
+
+
+def check_outputs(out: Path, *extra: Path | None) -> list[Path]:
+    """The files ``pedcert check`` writes into OUT (and the extra JUnit/JSON paths given)."""
+    out = Path(out)
+    return [out / "verdict.json", out / "dossier.html", out / "dossier.pdf"] + [Path(e) for e in extra if e]
 
 
 def summary_lines(verdict: Verdict) -> list[str]:

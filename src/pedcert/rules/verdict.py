@@ -162,7 +162,13 @@ class Verdict:
     def headline(self) -> str:
         """CERTIFIED only for a complete pass of every case; else FAIL or a qualified PASS."""
         if self.certified:
-            return "CERTIFIED (every rule of every load case evaluated and passed)"
+            cs = self.corridor_set or {}
+            on = (
+                f"corridor set {cs['name']} ({'official' if cs.get('official') is True else 'not official'})"
+                if cs.get("name")
+                else "no corridor set"
+            )
+            return f"CERTIFIED (every rule of every load case evaluated and passed; {on})"
         if not self.passed:
             return "FAIL"
         if not self.complete:
