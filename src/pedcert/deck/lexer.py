@@ -96,6 +96,19 @@ def lex(path: Path) -> list[Block]:
         raise DeckError(
             "no keyword ('*' in column 1) found; is this an LS-DYNA keyword file?", file=file, line=1
         )
+    # A file cut in the middle of a card: its last line is data without a newline and no *END
+    # closes the deck (an editor's file ends with a newline; a truncated copy need not).
+    if (
+        text
+        and not text.endswith(("\n", "\r"))
+        and lines
+        and lines[-1][:1] not in ("*", "$")
+        and lines[-1].strip()
+    ):
+        if not any(lines[i][1:].split()[:1] and lines[i][1:].split()[0].upper() == "END" for i in starts):
+            raise DeckError(
+                "truncated: the last line ends mid-card (no newline, no *END)", file=file, line=len(lines)
+            )
     starts.append(len(lines))
     for a, b in itertools.pairwise(starts):
         name, args, suffix = split_keyword_line(lines[a], file, a + 1)

@@ -5,6 +5,11 @@ character. Names are case-insensitive. A parameter must be defined before it is 
 reader works top to bottom, includes in place). Expressions allow numbers, other
 parameters, ``+ - * / **``, parentheses, ``pi`` and the functions below; nothing else is
 evaluated.
+
+Limits (a deck is untrusted input): arithmetic is in double precision, as the solver's, so
+``9**9**9`` overflows at once instead of building a Python integer of 370 million digits; a value
+beyond ``MAX_MAGNITUDE`` in magnitude (intermediate or final), a non-finite one, and an expression of
+more than ``MAX_OPERATIONS`` operations are refused with the file and line.
 """
 
 from __future__ import annotations
@@ -13,6 +18,13 @@ import ast
 import math
 
 from pedcert.deck.fields import FieldError, parse_int, parse_real
+
+#: pedcert's bound on any value in an expression: far above any physical quantity in mm-ms-kg and
+#: the 1e20-1e28 "infinite" flags of LS-DYNA inputs, far below the float64 overflow.
+MAX_MAGNITUDE = 1e100
+#: At most this many operators, calls and operands in one expression (a card holds 70 characters).
+MAX_OPERATIONS = 500
+_INT64 = 2**63
 
 _FUNCS = {
     "sin": math.sin,
@@ -68,7 +80,12 @@ class Parameters:
         if typ not in "RI" or not name:
             raise FieldError(f"parameter field {s!r} must be 'R name' or 'I name'")
         v = self.evaluate(expression)
-        self.values[name] = (typ, int(v) if typ == "I" else float(v))
+        if typ == "I":
+            if not -_INT64 < v < _INT64:
+                raise FieldError(f"{expression.strip()!r} = {v:g} is not an integer in range for I {name}")
+            self.values[name] = (typ, int(v))
+        else:
+            self.values[name] = (typ, float(v))
 
     def lookup(self, token: str):
         """``&name`` or ``-&name`` -> value."""
@@ -90,18 +107,40 @@ class Parameters:
         return text
 
     def evaluate(self, expression: str) -> float:
+        text = expression.strip()
+        if len(text) > 20 * MAX_OPERATIONS:
+            raise FieldError(
+                f"expression of {len(text)} characters has more than {MAX_OPERATIONS} operations"
+            )
         try:
-            tree = ast.parse(expression.strip().replace("&", ""), mode="eval")
-        except SyntaxError:
-            raise FieldError(f"cannot parse expression {expression.strip()!r}") from None
+            tree = ast.parse(text.replace("&", ""), mode="eval")
+        except (SyntaxError, RecursionError, MemoryError):
+            raise FieldError(f"cannot parse expression {text[:80]!r}") from None
+        if sum(1 for _ in ast.walk(tree)) > 2 * MAX_OPERATIONS:
+            raise FieldError(f"expression {text[:40]!r}... has more than {MAX_OPERATIONS} operations")
+
+        def bounded(v):
+            if not math.isfinite(v) or abs(v) > MAX_MAGNITUDE:
+                raise FieldError(
+                    f"cannot evaluate {text[:80]!r}: a value beyond the limit {MAX_MAGNITUDE:g} in magnitude"
+                )
+            return v
 
         def ev(n):
             if isinstance(n, ast.Expression):
                 return ev(n.body)
-            if isinstance(n, ast.Constant) and isinstance(n.value, int | float):
-                return n.value
+            if (
+                isinstance(n, ast.Constant)
+                and isinstance(n.value, int | float)
+                and not isinstance(n.value, bool)
+            ):
+                return bounded(float(n.value)) if abs(n.value) <= MAX_MAGNITUDE else bounded(math.inf)
             if isinstance(n, ast.BinOp) and type(n.op) in _BIN:
-                return _BIN[type(n.op)](ev(n.left), ev(n.right))
+                a, b = ev(n.left), ev(n.right)
+                try:
+                    return bounded(_BIN[type(n.op)](a, b))
+                except OverflowError:
+                    return bounded(math.inf)
             if isinstance(n, ast.UnaryOp) and isinstance(n.op, ast.USub | ast.UAdd):
                 v = ev(n.operand)
                 return -v if isinstance(n.op, ast.USub) else v
@@ -113,12 +152,15 @@ class Parameters:
                     return self.values[key][1]
                 raise FieldError(f"unknown name {n.id!r} in expression")
             if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id.lower() in _FUNCS:
-                return _FUNCS[n.func.id.lower()](*[ev(a) for a in n.args])
-            raise FieldError(f"unsupported construct in expression {expression.strip()!r}")
+                try:
+                    return bounded(float(_FUNCS[n.func.id.lower()](*[ev(a) for a in n.args])))
+                except OverflowError:
+                    return bounded(math.inf)
+            raise FieldError(f"unsupported construct in expression {text[:80]!r}")
 
         try:
             return ev(tree)
         except (ArithmeticError, ValueError, TypeError) as e:
             if isinstance(e, FieldError):
                 raise
-            raise FieldError(f"cannot evaluate {expression.strip()!r}: {e}") from None
+            raise FieldError(f"cannot evaluate {text[:80]!r}: {e}") from None

@@ -28,6 +28,13 @@ from pedcert.deck.parameters import Parameters
 from pedcert.deck.schema import ALIASES, MAT_NUMBERS, NO_EFFECT, SPECS, Card, Field, card, resolved
 from pedcert.deck.transforms import Context, affine_from_rows
 
+#: Includes nested deeper than this are refused (a chain, or a loop through distinct names);
+#: each level costs three Python frames.
+MAX_INCLUDE_DEPTH = 64
+#: At most this many file reads per deck, counting a file once per inclusion: 19 files that each
+#: include the next twice are 2^18 reads. A real model includes tens to hundreds of files.
+MAX_INCLUDE_READS = 4096
+
 _MAT_NUM = re.compile(r"^MAT_(S?)0*(\d{1,3})(_.*)?$")
 
 PART_CARDS = (card("pid:i@id:part secid:i@sec mid:i@mat eosid:i hgid:i@hg grav:i adpopt:i tmid:i"),)
@@ -146,6 +153,8 @@ class Reader(BulkReader):
     # ------------------------------------------------------------------ files
     def read(self, path) -> Deck:
         path = Path(path)
+        self.root = path.resolve().parent
+        self.n_reads = 0
         self._read_file(path, Context(str(path)), master=True)
         self._finish()
         return self.deck
@@ -168,12 +177,28 @@ class Reader(BulkReader):
         rp = path.resolve()
         if rp in self.stack:
             raise DeckError("include loop: file includes itself", str(path))
+        if len(self.stack) >= MAX_INCLUDE_DEPTH:
+            raise DeckError(f"includes nested deeper than {MAX_INCLUDE_DEPTH} levels", str(path))
+        self.n_reads += 1
+        if self.n_reads > MAX_INCLUDE_READS:
+            raise DeckError(
+                f"more than {MAX_INCLUDE_READS} include file reads (files included many times over)",
+                str(path),
+            )
         self.stack.append(rp)
         self.deck.files.append(str(path))
-        for blk in lex(path):
-            if blk.keyword == "END":
-                break
-            self._block(blk, ctx, path)
+        try:
+            blocks = lex(path)
+            if master and not blocks:
+                raise DeckError("no keywords: an empty deck", str(path))
+            for blk in blocks:
+                if blk.keyword == "END":
+                    break
+                self._block(blk, ctx, path)
+        except DeckError as err:
+            if err.file == str(path) and not rp.is_relative_to(self.root):
+                raise _withheld(err) from None
+            raise
         self.stack.pop()
 
     # ------------------------------------------------------------------ dispatch
@@ -467,7 +492,12 @@ class Reader(BulkReader):
 
     # ------------------------------------------------------------------ control keywords
     def _include(self, blk, ctx, path, fmt, name):
-        lines = [(ln, t) for ln, t in blk.cards() if t.strip()]
+        cards = blk.cards()
+        if not cards:
+            raise self._err(blk, "file name card is missing")
+        if not cards[0][1].strip():
+            raise self._err(blk, "file name card is blank", cards[0][0])
+        lines = [(ln, t) for ln, t in cards if t.strip()]
         names = _join_continued(lines)
         for ln, fname in names:
             if name == "INCLUDE":
@@ -487,6 +517,8 @@ class Reader(BulkReader):
         if raw.rstrip().endswith(" +"):
             raise self._err(blk, "continued include file names are not supported in *INCLUDE_TRANSFORM", ln0)
         fname = raw.strip()
+        if not fname:
+            raise self._err(blk, "file name card is blank", ln0)
         sub = Block(
             blk.keyword, blk.args, blk.suffix, blk.file, ln0, [t for _, t in rest], [ln for ln, _ in rest]
         )
@@ -715,6 +747,17 @@ def _unsupported_message(name: str) -> str:
     near = [k for k in supported_keywords() if k.split("_")[0] == fam]
     hint = f"; supported *{fam}_ keywords: {', '.join('*' + k for k in near[:12])}" if near else ""
     return f"keyword not supported by pedcert (pass --ignore {name} to skip it){hint}"
+
+
+def _withheld(err: DeckError) -> DeckError:
+    """``err`` without the text of the file it points to: quoted fragments and an unknown keyword
+    name are replaced (an include outside the deck's folder may be any file on the machine)."""
+    msg = re.sub(r"'[^']*'|\"[^\"]*\"", "<text not shown>", err.message)
+    kw = err.keyword
+    if kw and kw not in SPECS and kw not in MODEL_SPECIAL + CONTROL_SPECIAL:
+        msg = msg.replace(kw, "<keyword>")
+        kw = None
+    return DeckError(f"{msg} (file outside the deck's folder: its text is not shown)", err.file, err.line, kw)
 
 
 def read_deck(path, ignore=()) -> Deck:
