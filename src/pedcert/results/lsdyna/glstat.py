@@ -34,6 +34,7 @@ from pedcert.results.lsdyna.numbers import (
     format_e,
     header_text,
     parse_fortran_float,
+    refuse_damaged,
     write_header,
 )
 
@@ -120,6 +121,7 @@ def read_glstat(path: Path) -> Glstat:
             continue
         split = _split(ln)
         if split is None:
+            refuse_damaged(path, k, ln, "glstat 'label.... value'")
             continue
         label, value_text = split
         key = _key(label)

@@ -110,8 +110,14 @@ def read_matsum(path: Path) -> Matsum:
         if k == len(lines) - 1 and not tf.last_line_complete:
             cut = True
             break
+        pairs = _pairs(ln)
+        head = ln[: _LABEL.search(ln).start()] if pairs else ln
+        if head.strip():  # something in front of the first 'label=' (a damaged line)
+            raise ResultsInputError(
+                path, f"line {k + 1}: not a matsum 'label= value' line: {ln.strip()[:40]!r}"
+            )
         parts = states[-1][2]
-        for label, text in _pairs(ln):
+        for label, text in pairs:
             if label == "mat.#":
                 try:
                     parts.append((int(text), {}))

@@ -125,6 +125,12 @@ def printed(value, width: int, decimals: int) -> np.ndarray:
     return out.reshape(np.shape(value))
 
 
+#: pedcert's bound: LS-DYNA's ASCII database lines are at most about 160 characters.
+MAX_LINE_CHARS = 1024
+_CONTROL = re.compile(r"[\x00-\x08\x0b\x0e-\x1f\x7f-\x9f]")
+_E_NUMBER = re.compile(r"\d\.\d+(?:[EeDd][+-]?|[+-])\d")
+
+
 @dataclass
 class TextFile:
     """A file's lines without their newlines, and whether the last line was cut short."""
@@ -144,8 +150,33 @@ class TextFile:
             raise ResultsInputError(path, f"cannot be read: {err.strerror}") from None
         text = raw.decode("latin-1")
         complete = text.endswith("\n") or not text
+        # Control bytes (NUL, ESC, DEL, C1) are never in an ASCII database: a damaged or binary
+        # file, refused with the line instead of a parse that skips it and shifts the states.
+        bad = _CONTROL.search(text)
+        if bad:
+            k = text.count("\n", 0, bad.start())
+            raise ResultsInputError(
+                path,
+                f"line {k + 1}: control characters (byte 0x{ord(bad.group()):02x}); a damaged or binary file",
+            )
         lines = text.splitlines()
+        long = [k for k, n in enumerate(map(len, lines)) if n > MAX_LINE_CHARS]
+        if long:
+            k = long[0]
+            raise ResultsInputError(
+                path,
+                f"line {k + 1}: {len(lines[k])} characters, longer than {MAX_LINE_CHARS}; not an ASCII database line",
+            )
         return cls(path, lines, complete)
+
+
+def refuse_damaged(path: Path, k: int, line: str, what: str) -> None:
+    """Raise for a line a reader does not recognise that carries a number (a data line with
+    something in front of it); other unrecognised text (titles, notes) is left alone."""
+    from pedcert.results.errors import ResultsInputError
+
+    if _E_NUMBER.search(line):
+        raise ResultsInputError(path, f"line {k + 1}: not a {what} line (damaged?): {line.strip()[:40]!r}")
 
 
 def header_text(lines: list[str]) -> tuple[str, str]:

@@ -31,6 +31,7 @@ from pedcert.results.lsdyna.numbers import (
     legend_lines,
     parse_fortran_float,
     read_legend,
+    refuse_damaged,
     write_header,
 )
 
@@ -81,6 +82,8 @@ def read_rcforc(path: Path) -> Rcforc:
     for k, ln in enumerate(lines):
         s = ln.lstrip()
         if not (s.startswith("master") or s.startswith("slave")):
+            if k > 1:
+                refuse_damaged(path, k, ln, "resultant-force")
             continue
         m = _LINE.match(ln)
         if m is None:
