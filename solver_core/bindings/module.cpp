@@ -4,6 +4,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
+#include <mutex>
+
 #include "pedcert/kernel.hpp"
 
 #ifdef PEDCERT_OPENMP
@@ -89,6 +92,51 @@ py::dict history(const Model& m, const State& s) {
   return out;
 }
 
+extern "C" void on_sigint(int) { interrupt_requested.store(true); }
+
+// SIGINT during a run: a C handler sets interrupt_requested, the loop stops before its next step
+// and the history so far is returned with status "interrupted" (Python's own handler would only
+// run after the whole run, which then was thrown away). Python's handler is restored afterwards.
+// Counted, so runs in several threads install it once and restore it when the last one ends.
+class SigintGuard {
+ public:
+  SigintGuard() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (users_++ == 0) {
+      interrupt_requested.store(false);
+#ifdef _WIN32
+      old_ = std::signal(SIGINT, on_sigint);
+#else
+      struct sigaction sa {};
+      sa.sa_handler = on_sigint;
+      sigemptyset(&sa.sa_mask);
+      sigaction(SIGINT, &sa, &old_);
+#endif
+    }
+  }
+  ~SigintGuard() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (--users_ == 0) {
+#ifdef _WIN32
+      std::signal(SIGINT, old_);
+#else
+      sigaction(SIGINT, &old_, nullptr);
+#endif
+    }
+  }
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int users_ = 0;
+#ifdef _WIN32
+  static inline void (*old_)(int) = SIG_DFL;
+#else
+  static inline struct sigaction old_ {};
+#endif
+};
+
 py::dict run_py(const py::dict& fields, const std::string& stop_channel, py::object progress) {
   std::vector<py::array> keep;
   FieldMap f = to_fields(fields, keep);
@@ -102,14 +150,19 @@ py::dict run_py(const py::dict& fields, const std::string& stop_channel, py::obj
       return r.is_none() || r.cast<bool>();
     };
   }
+  bool interrupted = false;
   {
     py::gil_scoped_release nogil;
     m = compile_model(f);
     m.control.stop_channel_name = stop_channel;
     s = make_state(m);
+    SigintGuard guard;
     run(m, s, cb);
+    interrupted = s.status == Status::error && interrupt_requested.load();
   }
-  return history(m, s);
+  py::dict out = history(m, s);
+  if (interrupted) out["status"] = "interrupted";
+  return out;
 }
 
 py::dict inspect_py(const py::dict& fields) {

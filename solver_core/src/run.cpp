@@ -13,6 +13,8 @@
 
 namespace pedcert {
 
+std::atomic<bool> interrupt_requested{false};
+
 static bool finite_state(const State& s, int64_t& bad_node) {
   for (size_t j = 0; j < s.node_x.size(); ++j)
     if (!std::isfinite(s.node_x[j]) || !std::isfinite(s.node_v[j])) {
@@ -38,6 +40,11 @@ void run(const Model& m, State& s, const Progress& progress) {
   bool have_e0 = false;
   double e0 = 0.0;
   while (s.status == Status::ok) {
+    // A relaxed load per step: no arithmetic changes, and a pending Ctrl-C stops within one step.
+    if (interrupt_requested.load(std::memory_order_relaxed)) {
+      fail(s, Status::error, "interrupted");
+      break;
+    }
     if (s.step >= m.control.max_steps) {
       fail(s, Status::error, "step limit control_max_steps reached");
       break;

@@ -18,7 +18,7 @@ class KernelHistory:
     sensor_*: (ns, nsensor, 3) in sensor order. final_node_x/v: (n, 3) at the end.
     """
 
-    status: str  # "finished", "unstable", "error"
+    status: str  # "finished", "unstable", "error", "interrupted" (SIGINT during the run)
     message: str
     steps: int
     end_time: float

@@ -1,5 +1,6 @@
 // Kernel entry points: step(model, state) and the whole-run loop.
 #pragma once
+#include <atomic>
 #include <functional>
 #include <string>
 
@@ -22,6 +23,11 @@ using Progress = std::function<bool(double, int64_t)>;
 // Run to t_end (or the termination channel, or an error). Never throws on instability:
 // the state carries status, message and the history recorded so far.
 void run(const Model& m, State& s, const Progress& progress);
+
+// Set asynchronously (the binding's SIGINT handler) to stop run() before its next step with
+// Status::error and "interrupted"; run() never clears it (the caller does). Lock-free, so a
+// signal handler may store to it.
+extern std::atomic<bool> interrupt_requested;
 
 // Unrecoverable numerical failure inside a stage (negative volume, NaN): names the entity.
 struct KernelError : std::runtime_error {

@@ -17,12 +17,16 @@ def solve(
 ) -> None:
     """Solve DECK as its *CONTROL_, *CONTACT_, *INITIAL_, *BOUNDARY_, *LOAD_BODY_ and *DATABASE_ keywords
     define it; writes nodout, rcforc, glstat, matsum (as requested) and solve.h5.
-    Exit 0 finished, 2 bad input, 3 unstable or kernel error (partial outputs written)."""
+    Exit 0 finished, 2 bad input, 3 unstable or kernel error, 130 interrupted (Ctrl-C); a run that
+    did not finish writes its history so far, marked PARTIAL."""
     from pedcert.deck import DeckError
     from pedcert.solve import KernelInputError, solve_deck
 
     try:
         rep = solve_deck(deck, out, threads=threads, ignore=ignore)
+    except KeyboardInterrupt:  # before the kernel ran, or while writing: nothing half-written is left
+        typer.echo("interrupted: no outputs written (earlier ones, if any, renamed *.stale)", err=True)
+        raise typer.Exit(130) from None
     except (DeckError, KernelInputError) as e:
         typer.echo(f"error: {str(e).splitlines()[0]}", err=True)
         raise typer.Exit(2) from None
@@ -38,6 +42,9 @@ def solve(
         f"{rep.n_nodes} nodes)" + (f" - {rep.message}" if rep.message else "")
     )
     for p in rep.files:
-        typer.echo(f"wrote {p}")
+        typer.echo(f"wrote {p}" + ("" if rep.ok else " (partial)"))
+    if rep.status == "interrupted":
+        typer.echo(f"interrupted at t = {rep.end_time:.6g} ms: partial outputs written", err=True)
+        raise typer.Exit(130)
     if not rep.ok:
         raise typer.Exit(3)

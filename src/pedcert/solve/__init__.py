@@ -33,7 +33,7 @@ class KernelInputError(ValueError):
 
 @dataclass
 class SolveReport:
-    status: str  # "finished", "unstable", "error"
+    status: str  # "finished", "unstable", "error", "interrupted" (Ctrl-C; the history so far)
     message: str
     steps: int
     end_time: float  # ms

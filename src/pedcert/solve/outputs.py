@@ -20,6 +20,12 @@ What each file holds (units of the deck, mm-ms-kg):
   deformable ones, as LS-DYNA prints); kinetic energy and momenta are not recorded per part by
   the kernel and are written as overflow fields (NaN), never as invented zeros; +mass is the
   added mass: 0 without mass scaling, NaN with it (not recorded per part).
+
+A run that did not finish (unstable, error, interrupted by Ctrl-C) writes what it computed, marked
+partial: the title line of every ASCII file reads ``pedcert solve PARTIAL (<status> at t = ...)``
+and solve.h5 has ``status`` and ``partial = True``. Every file is written under a temporary name
+and renamed when all are written (:mod:`pedcert.staging`); a write that fails or is interrupted
+leaves none of them, and an earlier run's files are renamed ``*.stale``.
 """
 
 from __future__ import annotations
@@ -35,8 +41,19 @@ from pedcert.results.lsdyna.nodout import Nodout, write_nodout
 from pedcert.results.lsdyna.rcforc import Rcforc, write_rcforc
 from pedcert.simulate import KernelHistory
 from pedcert.solve.compile import CompileReport
+from pedcert.staging import Staged, mark_stale
 
 TITLE = "pedcert solve"
+OUTPUT_NAMES = ("nodout", "rcforc", "glstat", "matsum", "solve.h5")
+
+
+def title_of(h: KernelHistory) -> str:
+    """The ASCII files' title: a partial history says so on line 1 of every file."""
+    if h.status == "finished":
+        return TITLE
+    return f"{TITLE} PARTIAL ({h.status} at t = {h.end_time:.6g} ms)"
+
+
 VERSION = "pedcert kernel"
 
 _GLSTAT = (
@@ -81,7 +98,7 @@ def build_nodout(h: KernelHistory, model: FEModel, rep: CompileReport) -> Nodout
         vel=vel,
         acc=acc,
         coor=coor,
-        title=TITLE,
+        title=title_of(h),
         version=VERSION,
         legend=legend,
     )
@@ -109,7 +126,7 @@ def build_rcforc(h: KernelHistory, rep: CompileReport, headings: dict[int, str])
         time=np.asarray(h.time, float),
         force=force,
         mass=np.zeros((ns, 2 * m)),
-        title=TITLE,
+        title=title_of(h),
         version=VERSION,
         legend={int(k): v for k, v in headings.items() if v},
     )
@@ -125,7 +142,7 @@ def build_glstat(h: KernelHistory, model: FEModel) -> Glstat:
     ns = len(h.time)
     ch["number_of_nodes"] = np.full(ns, float(model.n_nodes))
     return Glstat(
-        time=np.asarray(h.time, float), channels=ch, cycle=np.arange(ns), title=TITLE, version=VERSION
+        time=np.asarray(h.time, float), channels=ch, cycle=np.arange(ns), title=title_of(h), version=VERSION
     )
 
 
@@ -159,7 +176,7 @@ def build_matsum(h: KernelHistory, rep: CompileReport) -> Matsum:
         ids=np.asarray(rep.part_ids, np.int64),
         time=np.asarray(h.time, float),
         channels=ch,
-        title=TITLE,
+        title=title_of(h),
         version=VERSION,
     )
 
@@ -171,11 +188,25 @@ def write_outputs(
     rep: CompileReport,
     headings: dict[int, str] | None = None,
 ) -> list[Path]:
-    """Write the requested ASCII files (rep.outputs) and solve.h5; returns the paths written."""
+    """Write the requested ASCII files (rep.outputs) and solve.h5; returns the paths written.
+
+    All or nothing: on any exception (KeyboardInterrupt included) the temporary files are removed
+    and the earlier files of these names are renamed ``*.stale``."""
+    out_dir = Path(out_dir)
+    try:
+        with Staged() as staged:
+            written = _write_staged(staged, out_dir, h, model, rep, headings)
+            staged.commit()
+    except BaseException:
+        mark_stale(out_dir / n for n in OUTPUT_NAMES)
+        raise
+    mark_stale(out_dir / n for n in OUTPUT_NAMES if out_dir / n not in written)
+    return written
+
+
+def _write_staged(staged: Staged, out_dir: Path, h, model, rep, headings) -> list[Path]:
     import h5py
 
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     data = {
         "nodout": build_nodout(h, model, rep),
         "rcforc": build_rcforc(h, rep, headings or {}),
@@ -191,11 +222,12 @@ def write_outputs(
             if name == "rcforc" and not rep.contact_ids:
                 continue
             p = out_dir / name
-            writers[name](p, data[name])
+            writers[name](staged.path(p), data[name])
             written.append(p)
     h5 = out_dir / "solve.h5"
-    with h5py.File(h5, "w") as f:
+    with h5py.File(staged.path(h5), "w") as f:
         f.attrs["status"] = h.status
+        f.attrs["partial"] = h.status != "finished"
         f.attrs["message"] = h.message
         f.attrs["steps"] = h.steps
         f.attrs["end_time"] = h.end_time
