@@ -9,6 +9,7 @@ on failure the temporary files are removed and the earlier run's files are renam
 from __future__ import annotations
 
 import os
+import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -83,3 +84,18 @@ def mark_stale(paths: Iterable[Path]) -> list[Path]:
                 continue
             out.append(stale)
     return out
+
+
+def ensure_writable(folder: Path) -> Path:
+    """Create ``folder`` if needed and write and remove a file in it: an OSError naming the folder
+    now, not after the compute whose results it would hold."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise OSError(f"cannot write into {folder}: it exists and is not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".pedcert-write-test-"):
+            pass
+    except OSError as err:
+        raise OSError(f"cannot write into {folder}: {err.strerror or err}") from None
+    return folder

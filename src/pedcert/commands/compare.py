@@ -32,10 +32,22 @@ def compare(
     ] = None,
 ) -> None:
     """HIT delta, maximum trajectory distance and force-peak delta per case (exit 1 past a --max-* gate)."""
+    from pedcert.commands._options import OptionError, exit_on_option_error, finite_in
     from pedcert.results.readers import read_results
     from pedcert.rules.compare import compare_result_sets, comparison_text, gate_violations
     from pedcert.rules.ruleset import load_ruleset
 
+    try:
+        for opt, v, unit in (("--max-hit-delta", max_hit_delta, "ms"), ("--max-distance", max_distance, "mm"),
+                             ("--max-force-delta", max_force_delta, "kN")):  # fmt: skip
+            finite_in(v, opt, 0.0, 1e9, unit)
+    except OptionError as err:
+        exit_on_option_error("compare", err)
+    if json_path is not None and json_path.parent.exists() and not json_path.parent.is_dir():
+        typer.echo(
+            f"pedcert compare: --json {json_path}: cannot write: {json_path.parent} is not a folder", err=True
+        )
+        raise typer.Exit(2)
     try:
         rs = load_ruleset(rule_set)
         c = compare_result_sets(read_results(old, from_), read_results(new, from_), rs)
@@ -44,8 +56,13 @@ def compare(
         raise typer.Exit(2) from None
     typer.echo(comparison_text(c))
     if json_path is not None:
-        json_path.parent.mkdir(parents=True, exist_ok=True)
-        json_path.write_text(json.dumps(c.to_json(), indent=2) + "\n")
+        from pedcert.commands._io import write_or_exit
+
+        def write():
+            json_path.parent.mkdir(parents=True, exist_ok=True)
+            json_path.write_text(json.dumps(c.to_json(), indent=2) + "\n")
+
+        write_or_exit(json_path, write)
     violations = gate_violations(c, max_hit_delta, max_distance, max_force_delta)
     for v in violations:
         typer.echo(f"gate: {v}", err=True)

@@ -104,4 +104,9 @@ def show(
         except ValueError as err:
             typer.echo(f"pedcert corridors show: {err}", err=True)
             raise typer.Exit(2) from None
+        except OSError as err:
+            typer.echo(
+                f"pedcert corridors show: --plot {plot}: cannot write ({err.strerror or err})", err=True
+            )
+            raise typer.Exit(2) from None
         typer.echo(f"plot: {plot}")

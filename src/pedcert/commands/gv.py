@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from pedcert.commands._io import write_or_exit
+from pedcert.commands._options import OptionError, finite_in, threads_ok, writable_dir
 
 app = typer.Typer(help="Generic vehicles FCR, MPV, RDS, SUV (thesis appendix B).", no_args_is_help=True)
 
@@ -31,6 +32,32 @@ def _shape(name: str) -> str:
         typer.echo(f"error: unknown vehicle '{name}'; expected one of {', '.join(SHAPES)}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     return shape
+
+
+def _checked(check, *args):
+    """Run an option check; its OptionError is one line and exit 2."""
+    try:
+        return check(*args)
+    except OptionError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
+def _plot_format(plot: Path | None) -> None:
+    """The figure format from the suffix, refused before the geometry is built."""
+    if plot is None:
+        return
+    from matplotlib.figure import Figure
+
+    known = Figure().canvas.get_supported_filetypes()
+    fmt = plot.suffix.lower().lstrip(".")
+    if fmt not in known:
+        typer.echo(
+            f"error: --plot {plot}: format '{fmt}' is not supported "
+            f"(expected one of {', '.join(sorted(known))})",
+            err=True,
+        )
+        raise typer.Exit(EXIT_BAD_INPUT)
 
 
 def _element_size(value: float | None) -> float | None:
@@ -75,6 +102,7 @@ def show(
 
     shape = _shape(name)
     h = _element_size(element_size)
+    _plot_format(plot)
     geo = build_geometry(shape)
     rows = compare_with_b1(geo, load_b1()[shape])
     typer.echo(f"{shape}: key dimensions, built geometry against table B-1 (mm)")
@@ -154,9 +182,9 @@ def export(
     if foam_form not in (1, 2):
         typer.echo(f"error: --foam-form {foam_form}: expected 1 or 2", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    if sliver_ratio < 0:
-        typer.echo(f"error: --sliver-ratio {sliver_ratio}: expected >= 0", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT)
+    _checked(finite_in, sliver_ratio, "--sliver-ratio", 0.0, 1.0)
+    # TB 024 drives 30-50 km/h; a negative, non-finite or absurd speed writes a deck nobody can read.
+    _checked(finite_in, speed, "--speed", 0.0, 200.0, "km/h")
     from pedcert.units import kph_to_mm_per_ms
     from pedcert.vehicles.export import write_deck
 
@@ -189,7 +217,7 @@ def impactor(
     sri: Annotated[
         bool, typer.Option("--sri", help="Selective-reduced foam hexahedra (thesis; ~4x slower).")
     ] = False,
-    threads: Annotated[int, typer.Option("--threads", min=1, help="Kernel threads.")] = 1,
+    threads: Annotated[int, typer.Option("--threads", help="Kernel threads.")] = 1,
     write_decks: Annotated[
         Path | None,
         typer.Option(
@@ -217,9 +245,14 @@ def impactor(
     shape = _shape(name)
     h = _element_size(element_size)
     ids = _parse_cases(cases)
-    if not t_end > 0:
-        typer.echo(f"error: --t-end {t_end} ms must be positive", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT)
+    from pedcert.vehicles.impactor_deck import DT_OUT
+
+    # At least ten output samples (the force-deflection checks need a loading curve), at most 1 s.
+    _checked(finite_in, t_end, "--t-end", 10 * DT_OUT, 1000.0, "ms")
+    _checked(threads_ok, threads)
+    _checked(writable_dir, out, "--out")
+    if write_decks is not None:
+        _checked(writable_dir, write_decks, "--write-decks")
     typer.echo(f"{shape}: impactor cases (table 5), positions on the built geometry")
     typer.echo(
         f"  {'id':>2s} {'region':12s} {'angle':>7s} {'direction (x, z)':>18s} "

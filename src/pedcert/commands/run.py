@@ -54,6 +54,13 @@ def run(
 
     from pedcert import __version__
     from pedcert.campaign import CaseJob, default_workers, exit_code, run_cases
+    from pedcert.commands._options import (
+        OptionError,
+        exit_on_option_error,
+        non_empty,
+        threads_ok,
+        writable_dir,
+    )
     from pedcert.deck import DeckError
     from pedcert.loadcase.assemble import prepare_decks
     from pedcert.loadcase.pedestrian_input import load_pedestrian
@@ -61,6 +68,14 @@ def run(
     from pedcert.loadcase.runner import DEFAULT_SETTINGS, run_case
     from pedcert.loadcases import select_cases
 
+    try:
+        non_empty(cases, "--cases")
+        threads_ok(threads)
+        writable_dir(out)
+        if write_decks is not None:
+            writable_dir(write_decks, "--write-decks")
+    except OptionError as err:
+        exit_on_option_error("run", err)
     if deck is not None and not deck.is_file():
         typer.echo(f"pedcert run: deck {deck} does not exist", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
@@ -95,9 +110,6 @@ def run(
         typer.echo(f"pedcert run: {len(prepared)} case deck(s) in {deck_dir}; run one with `pedcert solve`")
         raise typer.Exit(EXIT_OK)
     n_workers = workers or default_workers(len(chosen))
-    if threads is not None and threads < 1:
-        typer.echo("pedcert run: --threads must be >= 1", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT)
     settings["threads"] = threads or 1
     jobs = [CaseJob(c.name, out, deck, settings, master=prepared[c.name].master) for c in chosen]
     started = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")

@@ -10,7 +10,7 @@ import typer
 def solve(
     deck: Path = typer.Argument(..., help="Master keyword file (.k/.key/.dyn)."),  # noqa: B008
     out: Path = typer.Option(None, "--out", help="Output folder (default: the deck's folder)."),  # noqa: B008
-    threads: int = typer.Option(1, "--threads", min=1, help="Kernel threads (results do not depend on it)."),
+    threads: int = typer.Option(1, "--threads", help="Kernel threads (results do not depend on it)."),
     ignore: list[str] = typer.Option(  # noqa: B008
         [], "--ignore", help="Skip this keyword (and its _options); listed in the report. Repeatable."
     ),
@@ -19,9 +19,14 @@ def solve(
     define it; writes nodout, rcforc, glstat, matsum (as requested) and solve.h5.
     Exit 0 finished, 2 bad input, 3 unstable or kernel error, 130 interrupted (Ctrl-C); a run that
     did not finish writes its history so far, marked PARTIAL."""
+    from pedcert.commands._options import OptionError, exit_on_option_error, threads_ok
     from pedcert.deck import DeckError
     from pedcert.solve import KernelInputError, solve_deck
 
+    try:
+        threads_ok(threads)
+    except OptionError as err:
+        exit_on_option_error("solve", err)
     try:
         rep = solve_deck(deck, out, threads=threads, ignore=ignore)
     except KeyboardInterrupt:  # before the kernel ran, or while writing: nothing half-written is left

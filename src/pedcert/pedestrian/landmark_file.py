@@ -10,15 +10,29 @@ from pathlib import Path
 
 import numpy as np
 
+#: pedcert's bound on a landmark row (a name and three numbers; csv's own field limit is 131072).
+MAX_LINE_CHARS = 1000
+
 
 def read_landmarks_csv(path: Path) -> dict[str, np.ndarray]:
     """Read 'name,x,y,z' rows; '#' lines are comments; an optional header row 'name,x,y,z' is skipped."""
     path = Path(path)
     out: dict[str, np.ndarray] = {}
-    for no, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise ValueError(
+            f"{path}: not UTF-8 text (byte 0x{err.object[err.start]:02x} at offset {err.start})"
+        ) from None
+    for no, line in enumerate(text.splitlines(), start=1):
         if not line.strip() or line.lstrip().startswith("#"):
             continue
-        cells = [c.strip() for c in next(csv.reader([line]))]
+        if len(line) > MAX_LINE_CHARS:
+            raise ValueError(f"{path}:{no}: line of {len(line)} characters; a landmark row is 'name,x,y,z'")
+        try:
+            cells = [c.strip() for c in next(csv.reader([line]))]
+        except csv.Error as err:
+            raise ValueError(f"{path}:{no}: not a CSV row ({err})") from None
         if [c.lower() for c in cells] == ["name", "x", "y", "z"]:
             continue
         if len(cells) != 4:

@@ -90,9 +90,22 @@ def _str(v) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
 
 
+def _number(v, what: str) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} = {_str(v)[:40]!r} is not a number") from None
+
+
 def _array(g, key: str, where: str) -> np.ndarray:
     """Dataset ``key`` of group ``g`` as float64; ValueError naming file and dataset otherwise."""
-    obj = g[key]
+    try:
+        obj = g[key]
+    except (KeyError, OSError):  # the name exists but points nowhere
+        kind = type(g.get(key, getlink=True)).__name__
+        raise ValueError(
+            f"{where}/{key}: a link to nothing ({kind}); expected a dataset of numbers"
+        ) from None
     if not isinstance(obj, h5py.Dataset):
         raise ValueError(f"{where}/{key}: expected a dataset of numbers, found a group")
     try:
@@ -150,7 +163,7 @@ def read_results_h5(path: str | Path, case: str | None = None) -> ResultSet:
                             f"{where}: attribute {attr} = {g.attrs[attr]!r} is not a number"
                         ) from None
             if "hivel" in g.attrs and cr.hivel is None:
-                cr.hivel = float(g.attrs["hivel"])
+                cr.hivel = _number(g.attrs["hivel"], f"{where}: attribute hivel")
             cr.status = _str(g.attrs.get("status", "ok"))
             cr.message = _str(g.attrs.get("message", ""))
             cr.time_base = _str(g.attrs.get("time_base", "c"))
@@ -158,7 +171,9 @@ def read_results_h5(path: str | Path, case: str | None = None) -> ResultSet:
                 raise ValueError(f"{where}: attribute time_base = '{cr.time_base}', expected 'c' or 'raw'")
             cr.provenance = {k[11:]: _str(v) for k, v in g.attrs.items() if k.startswith("provenance.")}
             cr.source_interval_ms = {
-                k[19:]: float(v) for k, v in g.attrs.items() if k.startswith("source_interval_ms.")
+                k[19:]: _number(v, f"{where}: attribute {k}")
+                for k, v in g.attrs.items()
+                if k.startswith("source_interval_ms.")
             }
             rs.cases[name] = cr
     return rs

@@ -182,6 +182,10 @@ def load_ruleset(name_or_file: str = "tb024-v1-am50") -> RuleSet:
             doc = tomllib.load(fh)
     except tomllib.TOMLDecodeError as err:
         raise ValueError(f"{path}: not valid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ValueError(
+            f"{path}: not UTF-8 text (byte 0x{err.object[err.start]:02x} at offset {err.start})"
+        ) from None
     for key in ("name", "version", "title", "source"):
         if not isinstance(doc.get(key), str):
             raise ValueError(f"{path}: top-level string '{key}' is missing")

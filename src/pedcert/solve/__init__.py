@@ -76,14 +76,26 @@ def deck_message(message: str, deck, rep: CompileReport) -> str:
         except (IndexError, KeyError):
             return m.group(0)
 
-    return re.sub(r"(hexa|shell) element (\d+) of part (\d+)", sub, message)
+    def mat(m):
+        # The kernel's material rows are the deck's parts in order (one material per part).
+        try:
+            pid = rep.part_ids[int(m.group(1))]
+            rec = deck.materials[deck.parts[pid].mid]
+        except (IndexError, KeyError):
+            return m.group(0)
+        mid = deck.parts[pid].mid
+        return f"{m.group(0)} (deck: *{rec.keyword} MID {mid} of part {pid}, {rec.file}:{rec.line})"
+
+    message = re.sub(r"(hexa|shell) element (\d+) of part (\d+)", sub, message)
+    return re.sub(r"\bmaterial (\d+)\b", mat, message)
 
 
 def solve_deck(path, out_dir=None, threads: int = 1, ignore=()) -> SolveReport:
     """Solve the deck at ``path``; outputs go to ``out_dir`` (default: the deck's folder)."""
+    from pedcert import simulate
     from pedcert.deck import DeckError, read_deck
-    from pedcert.simulate import run_model
     from pedcert.solve.outputs import write_outputs
+    from pedcert.staging import ensure_writable
 
     path = Path(path)
     deck = read_deck(path, ignore=ignore)
@@ -93,11 +105,19 @@ def solve_deck(path, out_dir=None, threads: int = 1, ignore=()) -> SolveReport:
         raise
     except ValueError as e:  # a pedcert.fe block refused what the deck gave it
         raise KernelInputError(f"{path}: {e}") from None
+    # An --ignore that skipped nothing is a typo (the keyword it meant would run unnoticed).
+    done = {kw.upper().lstrip("*") for kw, _, _ in rep.ignored}
+    for ig in (k.upper().lstrip("*") for k in ignore):
+        if not any(kw == ig or kw.startswith(ig + "_") for kw in done):
+            raise DeckError(f"--ignore {ig}: matches no keyword of the deck (a typo?)", str(path))
+    ensure_writable(Path(out_dir) if out_dir is not None else path.parent)  # before the kernel runs
     t0 = time.perf_counter()
     try:
-        h = run_model(model)
+        h = simulate.run_model(model)
     except ValueError as e:
-        raise KernelInputError(f"{path}: the kernel refused the compiled model: {e}") from None
+        raise KernelInputError(
+            f"{path}: the kernel refused the compiled model: {deck_message(str(e), deck, rep)}"
+        ) from None
     wall = time.perf_counter() - t0
     files = write_outputs(
         Path(out_dir) if out_dir is not None else path.parent, h, model, rep, contact_headings(deck)

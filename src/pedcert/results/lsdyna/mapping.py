@@ -162,6 +162,10 @@ def load_mapping(path: Path) -> Mapping:
         raise ResultsInputError(path, f"mapping file cannot be read: {exc.strerror}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ResultsInputError(path, f"not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ResultsInputError(
+            path, f"not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})"
+        ) from None
     unknown = set(doc) - _TOP_KEYS
     if unknown:
         raise err(sorted(unknown)[0], f"one of the keys {', '.join(sorted(_TOP_KEYS))}")

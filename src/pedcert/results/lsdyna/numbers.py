@@ -165,7 +165,7 @@ class TextFile:
             k = long[0]
             raise ResultsInputError(
                 path,
-                f"line {k + 1}: {len(lines[k])} characters, longer than {MAX_LINE_CHARS}; not an ASCII database line",
+                f"line {k + 1}: {len(lines[k])} characters, longer than {MAX_LINE_CHARS}",
             )
         return cls(path, lines, complete)
 
