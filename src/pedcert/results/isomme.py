@@ -20,6 +20,7 @@ stop the rest of the pack from being read.
 from __future__ import annotations
 
 import csv
+import glob
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -173,15 +174,48 @@ def _header(lines: list[str], where: str) -> tuple[dict[str, list[str]], int]:
     return out, len(lines)
 
 
+def _text(path: Path) -> str:
+    """A header or channel file as text; ValueError naming it when it is not UTF-8."""
+    try:
+        return path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise ValueError(
+            f"{path}: not UTF-8 text (byte 0x{err.object[err.start]:02x} at offset {err.start})"
+        ) from None
+
+
+def _time_base(t: np.ndarray, f: Path) -> str | None:
+    """None when the time channel is uniform to float round-off, else what is wrong with it."""
+    if t.size < 2:
+        return None
+    d = np.diff(t)
+    if not np.isfinite(t).all() or (d <= 0).any():
+        raise ValueError(f"{f}: the time channel is not finite and strictly increasing")
+    dt = float(np.median(d))
+    dev = float(np.max(np.abs(d - dt)))
+    if dev <= 1e-6 * max(dt, abs(float(t[-1]))):
+        return None
+    i = int(np.argmax(np.abs(d - dt)))
+    return (
+        f"{f}: time channel not uniform: step {d[i]:.6g} ms at sample {i + 1} (t = {t[i]:.6g} ms) "
+        f"against the median {dt:.6g} ms; the samples are taken at their own times"
+    )
+
+
 def read_case_isomme(folder: str | Path) -> CaseResult:
-    """Read one ``<TEST>/`` folder; ValueError names the file and the field on bad content."""
+    """Read one ``<TEST>/`` folder; ValueError names the file and the field on bad content.
+
+    The time base is the time channel (code ``??TIRS??????TI?0``, as DYNASAUR writes it, with
+    "Sampling interval" and "Time of first sample" NOVALUE) when there is one (a non-uniform one
+    is read as it is and reported); otherwise those two header fields of the sampled channels.
+    """
     folder = Path(folder)
     mmes = sorted(folder.glob("*.mme"))
     if not mmes:
         raise ValueError(f"{folder}: no .mme file")
     mme = mmes[0]
     test = mme.stem
-    head, _ = _header(mme.read_text(encoding="utf-8", errors="replace").splitlines(), str(mme))
+    head, _ = _header(_text(mme).splitlines(), str(mme))
     edition = head.get("Data format edition number", ["?"])[0]
     if edition != "1.6":
         raise ValueError(f"{mme}: Data format edition number '{edition}', expected 1.6")
@@ -192,21 +226,31 @@ def read_case_isomme(folder: str | Path) -> CaseResult:
             scal[k] = v
     by_code = {c.code: c for c in channel_table()}
     chan_dir = folder / "Channel"
-    files = sorted(p for p in chan_dir.glob(f"{test}.*") if re.fullmatch(r"\d{3}", p.suffix[1:]))
+    # glob.escape: a test name may hold [ ] (a glob character class otherwise)
+    files = sorted(p for p in chan_dir.glob(f"{glob.escape(test)}.*") if re.fullmatch(r"\d{3}", p.suffix[1:]))
     if not files:
         raise ValueError(f"{chan_dir}: no channel files {test}.001 ...")
     channels: dict[str, np.ndarray] = {}
-    grid = None
+    source: dict[str, Path] = {}
+    sampled: list[tuple[Path, dict, int]] = []
     scalars: dict[str, float] = {}
     unknown = []
+    findings: list[tuple[str, str, str]] = []
     for f in files:
-        lines = f.read_text(encoding="utf-8", errors="replace").splitlines()
+        lines = _text(f).splitlines()
         h, i0 = _header(lines, str(f))
-        code = h.get("Channel code", [""])[0]
+        if "Channel code" not in h:
+            raise ValueError(f"{f}: no 'Channel code' line; not an ISO-MME channel file")
+        code = h["Channel code"][0]
         cc = match_code(code, by_code)
         if cc is None:
-            unknown.append(f"{f.name}: {code or '(no Channel code)'}")
+            unknown.append(f"{f.name}: {code or '(empty Channel code)'}")
             continue
+        if cc.signal in source:
+            raise ValueError(
+                f"{chan_dir}: channel {cc.signal} given twice ({source[cc.signal].name} and {f.name})"
+            )
+        source[cc.signal] = f
         try:
             values = np.array([float(x) for x in lines[i0:] if x.strip()], dtype=float)
         except ValueError:
@@ -214,6 +258,11 @@ def read_case_isomme(folder: str | Path) -> CaseResult:
         n_decl = h.get("Number of samples", [""])[0]
         if not n_decl.isdigit() or int(n_decl) != values.size:
             raise ValueError(f"{f}: Number of samples '{n_decl}' but {values.size} values")
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            findings.append(
+                (cc.signal, "warning", f"{f}: {bad.size} NaN/inf value(s), first at sample {int(bad[0]) + 1}")
+            )
         unit = h.get("Unit", [""])[0]
         try:
             values = values * unit_factor(unit, cc.unit)
@@ -223,19 +272,25 @@ def read_case_isomme(folder: str | Path) -> CaseResult:
             scalars[cc.signal] = float(values[0])
             continue
         channels[cc.signal] = values
-        if grid is None and values.size > 1:
-            try:
-                t0 = float(h["Time of first sample"][0])
-                dt = float(h["Sampling interval"][0])
-            except (KeyError, ValueError):
-                raise ValueError(
-                    f"{f}: Time of first sample / Sampling interval missing or not numbers"
-                ) from None
-            grid = t0 + dt * np.arange(values.size)
-    if "time_ms" not in channels:
-        if grid is None:
+        if values.size > 1:
+            sampled.append((f, h, values.size))
+    if "time_ms" in channels:
+        note = _time_base(channels["time_ms"], source["time_ms"])
+        if note:
+            findings.append(("time_ms", "warning", note))
+    else:
+        if not sampled:
             raise ValueError(f"{chan_dir}: no time channel and no sampled channel")
-        channels["time_ms"] = grid
+        f, h, n_s = sampled[0]
+        try:
+            t0 = float(h["Time of first sample"][0])
+            dt = float(h["Sampling interval"][0])
+        except (KeyError, ValueError):
+            raise ValueError(
+                f"{f}: Time of first sample / Sampling interval missing or not numbers, and the pack "
+                "has no time channel (code ??TIRS??????TI?0)"
+            ) from None
+        channels["time_ms"] = t0 + dt * np.arange(n_s)
     n = channels["time_ms"].size
     for sig, v in channels.items():
         if v.size != n:
@@ -246,7 +301,10 @@ def read_case_isomme(folder: str | Path) -> CaseResult:
     cr.wad_mm = scalars.get("wad_mm")
     for k in ("c_ms", "h_ms", "hivel", "model_mass_kg"):
         if k in scal:
-            setattr(cr, k, float(scal[k]))
+            try:
+                setattr(cr, k, float(scal[k]))
+            except ValueError:
+                raise ValueError(f"{mme}: Comments pedcert.{k}={scal[k][:40]!r} is not a number") from None
     cr.time_base = scal.get("time_base", "c")
     cr.status = scal.get("status", "ok")
     cr.message = scal.get("message", "")
@@ -255,6 +313,7 @@ def read_case_isomme(folder: str | Path) -> CaseResult:
         cr.reader_findings.append(
             (u.split(": ", 1)[1], "warning", f"{chan_dir}/{u}: channel code not in the TB 024 table; skipped")
         )
+    cr.reader_findings.extend(findings)
     return cr
 
 
