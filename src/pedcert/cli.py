@@ -17,6 +17,32 @@ from pedcert.commands import posture as posture_cmd
 from pedcert.commands import run as run_cmd
 from pedcert.commands import solve as solve_cmd
 
+
+def _plain_help() -> None:
+    """Help as click prints it: typer 0.2x shows a flag's type as ``<bool>`` (a flag takes no
+    value) and a required argument as ``{deck}``; show no type for a flag and ``DECK``."""
+    core = getattr(typer, "core", None)
+    opt, arg = getattr(core, "TyperOption", None), getattr(core, "TyperArgument", None)
+    if opt is not None and hasattr(opt, "display_type_rich"):
+        shown = opt.display_type_rich
+
+        def display_type_rich(self, ctx):
+            if getattr(self, "is_flag", False) and not getattr(self, "count", False) and self.metavar is None:
+                return None
+            return shown(self, ctx)
+
+        opt.display_type_rich = display_type_rich
+    if arg is not None and hasattr(arg, "_usage_display_name"):
+
+        def usage_name(self) -> str:
+            name = self.display_name_raw.upper()
+            return (name if self.required else f"[{name}]") + ("..." if self.nargs != 1 else "")
+
+        arg._usage_display_name = usage_name
+
+
+_plain_help()
+
 app = typer.Typer(
     name="pedcert",
     help="Certify pedestrian human body models the way Euro NCAP TB 024 does.",

@@ -31,7 +31,9 @@ HEAD_Z_RANGE_MM = (300.0, 3000.0)
 SPEED_TOLERANCE = 0.10
 #: End times of the files of one run may differ by this factor (a dropped state) at most.
 END_TIME_RATIO = 1.5
-MAP_NAMES = ("pedcert-map.toml", "pedcert_map.toml", "map.toml")
+#: Mapping files found next to the results without --map; lsdyna_mapping.toml is the name
+#: `pedcert run` writes into its deck folder.
+MAP_NAMES = ("pedcert-map.toml", "pedcert_map.toml", "map.toml", "lsdyna_mapping.toml")
 ASCII_NAMES = ("nodout", "rcforc", "glstat", "matsum", "sleout")
 
 
