@@ -77,6 +77,16 @@ def _context(verdict: Verdict, cset: CorridorSet | None, figures: dict[str, str]
             elif c.rule != "HIT":
                 corridor_rows.append(row)
     findings = [f for cv in verdict.cases.values() for f in cv.findings] + list(verdict.findings)
+    # A reviewer reads failures first: failed, then not evaluated, then passed (stable within each).
+    rank = {"failed": 0, "passed": 2}
+    corridor_rows.sort(key=lambda r: rank.get(r["check"].state, 1))
+    failed_rules = {
+        name: [c.rule for c in cv.checks if c.passed is False] for name, cv in verdict.cases.items()
+    }
+    hit_state = {
+        name: next((c.state for c in cv.checks if c.rule == "HIT"), cv.status)
+        for name, cv in verdict.cases.items()
+    }
     return {
         "v": verdict,
         "counts": verdict.counts(),
@@ -86,12 +96,29 @@ def _context(verdict: Verdict, cset: CorridorSet | None, figures: dict[str, str]
         "quality_rows": quality_rows,
         # notes beside the criteria (deleted solids, negative sliding energy, HBM-only hourglass share)
         "quality_notes": [f for f in findings if f.kind == "quality" and f.severity != "error"],
-        "posture_rows": posture_rows,
+        "posture_rows": _posture_once(posture_rows, list(verdict.cases)),
+        "failed_rules": failed_rules,
+        "hit_state": hit_state,
         "corridor_rows": corridor_rows,
         "findings": findings,
         "choices": [p for p in verdict.parameters if p["choice"]],
         "cset": cset,
     }
+
+
+def _posture_once(rows: list[dict], cases: list[str]) -> list[dict]:
+    """Posture rows that are the same in several cases (the same landmarks) once, naming the cases."""
+    groups: dict[tuple, dict] = {}
+    for r in rows:
+        c = r["check"]
+        key = (c.rule, c.state, c.value, tuple(c.limits or ()), c.unit, c.message)
+        g = groups.setdefault(key, {"check": c, "cases": []})
+        g["cases"].append(r["case"])
+    for g in groups.values():
+        g["case"] = (
+            f"all {len(cases)} cases" if g["cases"] == cases and len(cases) > 1 else ", ".join(g["cases"])
+        )
+    return list(groups.values())
 
 
 def render_html(verdict: Verdict, cset: CorridorSet | None, path: Path, width_in: float = 8.0) -> Path:
@@ -135,14 +162,14 @@ def render_pdf(verdict: Verdict, cset: CorridorSet | None, path: Path) -> Path:
         f"pedcert {verdict.pedcert_version}, {verdict.created}",
         "",
         f"{'case':7s} {'status':8s} {'HIT':>8s} {'ref':>7s} {'min':>7s} {'max':>7s} {'dev %':>7s} "
-        f"{'HIVel':>6s}",
+        f"{'HIVel':>6s}  failed rules",
     ]
     for name, cv in verdict.cases.items():
         dev = 100 * (cv.hit_ms - cv.hit_ref_ms) / cv.hit_ref_ms if cv.hit_ms and cv.hit_ref_ms else None
         summary.append(
             f"{name:7s} {cv.status:8s} {_num(cv.hit_ms):>8s} {_num(cv.hit_ref_ms, '.1f'):>7s} "
             f"{_num(cv.hit_min_ms, '.1f'):>7s} {_num(cv.hit_max_ms, '.1f'):>7s} {_num(dev):>7s} "
-            f"{_num(cv.hivel):>6s}"
+            f"{_num(cv.hivel):>6s}  {', '.join(c.rule for c in cv.checks if c.passed is False) or '-'}"
         )
     checks = [
         f"{name:7s} {ch.rule:24s} {ch.state:16s} {_num(ch.value, '.4g'):>10s} {_num(ch.margin, '.3g'):>9s} "
@@ -154,7 +181,9 @@ def render_pdf(verdict: Verdict, cset: CorridorSet | None, path: Path) -> Path:
         f"{f.case:7s} {f.severity:7s} {f.channel:22s} {f.message}"
         for f in [x for cv in verdict.cases.values() for x in cv.findings] + verdict.findings
     ]
-    prov = [f"input {i['path']}  sha256 {i['sha256']}" for i in verdict.inputs]
+    prov = [f"checker {k}: {v}" for k, v in verdict.checker.items()]
+    prov += [f"producer {k[11:]}: {v}" for k, v in verdict.result_meta.items() if k.startswith("written_by.")]
+    prov += [f"input {i['path']}  sha256 {i['sha256']}" for i in verdict.inputs]
     prov += [f"rule set {verdict.rule_set['path']}  sha256 {verdict.rule_set.get('sha256', '')}"]
     if verdict.corridor_set.get("path"):
         prov += [

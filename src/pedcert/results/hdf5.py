@@ -53,6 +53,10 @@ def write_results(rs: ResultSet, path: str | Path) -> Path:
         fh.attrs["format_version"] = FORMAT_VERSION
         for k, v in rs.meta.items():
             fh.attrs[k] = str(v)
+        from pedcert.provenance import current
+
+        for k, v in current().items():  # the producer: who wrote this file
+            fh.attrs.setdefault(f"written_by.{k}", v)
         cases = fh.create_group("cases")
         for name, cr in rs.cases.items():
             g = cases.create_group(name)

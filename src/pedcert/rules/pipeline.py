@@ -70,7 +70,9 @@ def check_and_report(
             raise ValueError(f"case '{only_case}' is not part of rule set {rs.name}")
         rs.hit_limits = {only_case: rs.hit_limits[only_case]}
     cset = load_corridor_set(corridors) if corridors else None
-    inputs = [{"path": str(p), "sha256": sha256_of(p)} for p in input_paths if Path(p).exists()]
+    inputs = [
+        {"path": str(Path(p).resolve()), "sha256": sha256_of(p)} for p in input_paths if Path(p).exists()
+    ]
     verdict = check_result_set(
         results,
         rs,
@@ -79,6 +81,9 @@ def check_and_report(
         rule_set_sha256=sha256_of(rs.path),
         corridor_sha256=sha256_of(cset.path) if cset is not None and cset.path else "",
     )
+    from pedcert.provenance import current
+
+    verdict.checker = current()
     verdict.scope = {
         "cases": list(rs.hit_limits),
         "full": list(rs.hit_limits) == all_cases,

@@ -144,6 +144,8 @@ class Verdict:
     #: Which load cases were asked for: {"cases": [...], "full": bool, "rule_set_cases": n}.
     #: A subset (``--case``) is never a certification.
     scope: dict = field(default_factory=dict)
+    #: The checking process: command line, host, pedcert version, git commit (pedcert.provenance).
+    checker: dict = field(default_factory=dict)
 
     @property
     def complete(self) -> bool:
@@ -202,6 +204,7 @@ class Verdict:
             "corridor_set": self.corridor_set,
             "pedcert_version": self.pedcert_version,
             "created": self.created,
+            "checker": self.checker,
             "inputs": self.inputs,
             "result_meta": self.result_meta,
             "parameters": self.parameters,

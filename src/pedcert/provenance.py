@@ -1,0 +1,50 @@
+"""Who made a file: command line, host, pedcert version and git commit (issue 20, provenance).
+
+Recorded by the producer of a result set (``results.h5`` attributes ``written_by.*``) and by the
+checker (``verdict.json`` ``checker``), so a reviewer can tell which code made each side.
+"""
+
+from __future__ import annotations
+
+import functools
+import platform
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+
+@functools.cache
+def git_commit() -> str:
+    """HEAD of the checkout pedcert runs from (``+dirty`` with local changes); "" when it is not one."""
+    here = Path(__file__).resolve().parent
+    try:
+        head = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5
+        )
+        if head.returncode != 0:
+            return ""
+        dirty = subprocess.run(
+            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no", "--", "."],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
+def current() -> dict[str, str]:
+    """This process: command line, host, pedcert version, git commit, Python and platform."""
+    from pedcert import __version__
+
+    argv = [Path(sys.argv[0]).name, *sys.argv[1:]] if sys.argv and sys.argv[0] else []
+    return {
+        "command": shlex.join(argv),
+        "host": platform.node(),
+        "pedcert_version": __version__,
+        "git_commit": git_commit() or "not a git checkout",
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
