@@ -144,6 +144,8 @@ class Verdict:
     #: Which load cases were asked for: {"cases": [...], "full": bool, "rule_set_cases": n}.
     #: A subset (``--case``) is never a certification.
     scope: dict = field(default_factory=dict)
+    #: The checking process: command line, host, pedcert version, git commit (pedcert.provenance).
+    checker: dict = field(default_factory=dict)
 
     @property
     def complete(self) -> bool:
@@ -162,7 +164,13 @@ class Verdict:
     def headline(self) -> str:
         """CERTIFIED only for a complete pass of every case; else FAIL or a qualified PASS."""
         if self.certified:
-            return "CERTIFIED (every rule of every load case evaluated and passed)"
+            cs = self.corridor_set or {}
+            on = (
+                f"corridor set {cs['name']} ({'official' if cs.get('official') is True else 'not official'})"
+                if cs.get("name")
+                else "no corridor set"
+            )
+            return f"CERTIFIED (every rule of every load case evaluated and passed; {on})"
         if not self.passed:
             return "FAIL"
         if not self.complete:
@@ -196,6 +204,7 @@ class Verdict:
             "corridor_set": self.corridor_set,
             "pedcert_version": self.pedcert_version,
             "created": self.created,
+            "checker": self.checker,
             "inputs": self.inputs,
             "result_meta": self.result_meta,
             "parameters": self.parameters,
