@@ -47,18 +47,11 @@ def run(
     ] = False,
 ) -> None:
     """Simulate the load cases; exit 0 all ran, 3 any case failed, 2 bad input."""
-    import datetime
-    import json
-    import platform
-    import time
-
-    from pedcert import __version__
-    from pedcert.campaign import CaseJob, default_workers, exit_code, run_cases
+    from pedcert.campaign import default_workers
     from pedcert.deck import DeckError
-    from pedcert.loadcase.assemble import prepare_decks
-    from pedcert.loadcase.pedestrian_input import load_pedestrian
-    from pedcert.loadcase.report import summary_with_table7, write_run_report
-    from pedcert.loadcase.runner import DEFAULT_SETTINGS, run_case
+    from pedcert.loadcase.pipeline import RunOptions, execute_run, prepare_run
+    from pedcert.loadcase.report import summary_with_table7
+    from pedcert.loadcase.runner import DEFAULT_SETTINGS
     from pedcert.loadcases import select_cases
 
     if deck is not None and not deck.is_file():
@@ -81,102 +74,42 @@ def run(
     if t_end is not None:
         settings["t_end"] = t_end
     out.mkdir(parents=True, exist_ok=True)
-    deck_dir = write_decks or out / "decks"
+    opts = RunOptions(
+        chosen, out, settings, deck=deck, deck_dir=write_decks, workers=workers, check=not no_check
+    )
     try:
-        ped = load_pedestrian(deck)
-        prepared = prepare_decks(chosen, deck_dir, settings, pedestrian=ped)
-        _check_compiles(prepared[chosen[0].name].master)
+        prepared = prepare_run(opts)
     except (DeckError, ValueError, OSError) as err:
         typer.echo(f"pedcert run: {err}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     if decks_only:
-        for name, cd in prepared.items():
+        for name, cd in prepared.decks.items():
             typer.echo(f"{name}: {cd.master} (gap {cd.placement.gap_mm:.3f} mm)")
-        typer.echo(f"pedcert run: {len(prepared)} case deck(s) in {deck_dir}; run one with `pedcert solve`")
+        typer.echo(
+            f"pedcert run: {len(prepared.decks)} case deck(s) in {opts.decks}; run one with `pedcert solve`"
+        )
         raise typer.Exit(EXIT_OK)
-    n_workers = workers or default_workers(len(chosen))
     if threads is not None and threads < 1:
         typer.echo("pedcert run: --threads must be >= 1", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    settings["threads"] = threads or 1
-    jobs = [CaseJob(c.name, out, deck, settings, master=prepared[c.name].master) for c in chosen]
-    started = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
-    typer.echo(f"pedcert run: {len(jobs)} case(s), {n_workers} worker(s), output {out}")
-    t0 = time.perf_counter()
+    n_workers = workers or default_workers(len(chosen))
+    typer.echo(f"pedcert run: {len(chosen)} case(s), {n_workers} worker(s), output {out}")
 
     def on_done(o) -> None:
         hit = "-" if o.hit_ms is None else f"{o.hit_ms:.1f} ms"
         typer.echo(f"  {o.case:6s} {o.status:15s} HIT {hit:>9s}  wall {o.wall_s:7.1f} s  {o.message[:80]}")
 
-    outcomes = run_cases(jobs, run_case, workers=n_workers, on_done=on_done)
-    wall = time.perf_counter() - t0
-
-    # Merge the per-case files into OUT/results.h5 and export ISO-MME.
-    from pedcert.results.case import ResultSet
-    from pedcert.results.hdf5 import read_results_h5, write_results
-    from pedcert.results.isomme import write_isomme_set
-    from pedcert.simulate import kernel_build_info
-
-    rs = ResultSet()
-    info: dict[str, dict] = {}
-    for o in outcomes:
-        if o.result_file is not None and Path(o.result_file).exists():
-            cr = read_results_h5(o.result_file)[o.case]
-            rs.cases[o.case] = cr
-            p = cr.provenance
-            info[o.case] = {
-                k: p.get(k)
-                for k in ("initial_gap_mm", "min_node_distance_mm", "steps", "wall_kernel_s", "counts")
-            }
-    build = kernel_build_info()
-    rs.meta = {
-        "pedcert_version": __version__,
-        "kernel_build": json.dumps(build, sort_keys=True),
-        "deck": ped.source,
-        "deck_sha256": ped.sha256,
-        "deck_overridden": json.dumps(ped.overridden),
-        "deck_control_solid": json.dumps(
-            None
-            if ped.control_solid is None
-            else [ped.control_solid.file, ped.control_solid.line, len(ped.psfail_parts)]
-        ),
-        "deck_missing_sensors": json.dumps(ped.missing_sensors),
-        "decks": str(deck_dir),
-        "rule_set": "tb024-v1-am50",
-        "settings": json.dumps(settings, sort_keys=True),
-        "start_time": started,
-        "end_time": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
-        "host": f"{platform.node()} ({platform.machine()}), {n_workers} worker(s)",
-        "wall_total_s": f"{wall:.1f}",
-    }
-    results_path = write_results(rs, out / "results.h5")
-    if rs.cases:
-        write_isomme_set(rs, out / "isomme")
-    write_run_report(out / "run_report.txt", outcomes, settings, rs.meta, info, rs)
+    res = execute_run(opts, prepared, threads=threads, on_done=on_done)
     typer.echo("")
-    for line in summary_with_table7(outcomes):
+    for line in summary_with_table7(res.outcomes):
         typer.echo(line)
-    typer.echo(f"total wall time {wall:.1f} s; results: {results_path}; report: {out / 'run_report.txt'}")
-    if not no_check and rs.cases:
-        from pedcert.rules.pipeline import check_and_report, summary_lines
-
-        try:
-            checked = check_and_report(rs, input_paths=[results_path], out=out, pdf=False)
-        except (ValueError, OSError) as err:
-            typer.echo(f"pedcert run: check failed: {err}", err=True)
-        else:
-            typer.echo("")
-            for line in summary_lines(checked.verdict):
-                typer.echo(line)
-            for kind, path in checked.files.items():
-                typer.echo(f"{kind}: {path}")
-    raise typer.Exit(exit_code(outcomes))
-
-
-def _check_compiles(master: Path) -> None:
-    """Compile one case deck up front, so that a deck the kernel cannot take is bad input (exit 2)
-    named with its file and line, not twelve failed cases."""
-    from pedcert.deck import read_deck
-    from pedcert.solve import compile_deck
-
-    compile_deck(read_deck(master))
+    typer.echo(f"total wall time {res.wall_s:.1f} s; results: {res.results_path}; report: {res.report_path}")
+    if res.check_error:
+        typer.echo(f"pedcert run: check failed: {res.check_error}", err=True)
+    elif res.check_lines or res.check_files:
+        typer.echo("")
+        for line in res.check_lines:
+            typer.echo(line)
+        for kind, path in res.check_files.items():
+            typer.echo(f"{kind}: {path}")
+    raise typer.Exit(res.exit_code)
