@@ -16,6 +16,7 @@ from pedcert.commands import pedestrian as pedestrian_cmd
 from pedcert.commands import posture as posture_cmd
 from pedcert.commands import run as run_cmd
 from pedcert.commands import solve as solve_cmd
+from pedcert.commands import study as study_cmd
 
 app = typer.Typer(
     name="pedcert",
@@ -54,6 +55,7 @@ app.command("posture")(posture_cmd.posture)
 app.add_typer(pedestrian_cmd.app, name="pedestrian")
 app.command("solve")(solve_cmd.solve)
 app.command("run")(run_cmd.run)
+app.command("study")(study_cmd.study)
 
 
 def main() -> None:

@@ -80,8 +80,12 @@ def prepare_decks(
     *,
     pedestrian: PedestrianInput | None = None,
     setup: dict | None = None,
+    modify_vehicle=None,
 ) -> dict[str, D.CaseDeck]:
-    """Write ``pedestrian.k``, ``vehicle_<SHAPE>.k`` and ``<CASE>.k`` for ``cases`` into ``out_dir``."""
+    """Write ``pedestrian.k``, ``vehicle_<SHAPE>.k`` and ``<CASE>.k`` for ``cases`` into ``out_dir``.
+
+    ``modify_vehicle(deck)``: called on each vehicle deck before it is written (a study's vehicle
+    factors, :mod:`pedcert.study.factors`), so that the written deck is the model that runs."""
     from pedcert.deck.writer import write_deck
     from pedcert.vehicles.geometry import build_geometry
 
@@ -100,6 +104,8 @@ def prepare_decks(
     for case in cases:
         if case.vehicle not in vehicles:
             mesh, vdeck = D.vehicle_model(case.vehicle, opts)
+            if modify_vehicle is not None:
+                modify_vehicle(vdeck)
             vpath = write_deck(vdeck, out_dir / f"vehicle_{case.vehicle}.k")
             D.check_ids(ped, vdeck, ped.path, vpath)
             zones = D.zone_parts(mesh, vdeck)

@@ -208,6 +208,8 @@ def master_deck_text(
             vdc=float(cpv["vdc_percent"]),
             soft=int(cpv["soft"]),
             depth=int(cpv["depth"]),
+            # optional penalty scale (a study factor): SFS = SFM, the kernel takes one scale
+            **({"sfs": float(cpv["sfs"]), "sfm": float(cpv["sfs"])} if "sfs" in cpv else {}),
         )
     sets = ped.sets
     # A group the deck cannot form (TORSO_BUMPER without a TORSO set) is left out; the checks
@@ -227,6 +229,12 @@ def master_deck_text(
     # sets rigid bodies from *INITIAL_VELOCITY_RIGID_BODY; the vehicle deck has no velocity of its own).
     d.add("INITIAL_VELOCITY_GENERATION", id=VEH.PSET_DEFORMABLE, styp=1, vx=case.speed)
     d.add("INITIAL_VELOCITY_RIGID_BODY", pid=vehicle_skeleton(vdeck), vx=case.speed)
+    # The protocol's pedestrian is at rest (thesis 4.1.4); a study may give it a walking velocity
+    # (thesis 5.3.1: 5.1 km/h), mm/ms, on every pedestrian part (rigid bodies at their CoG).
+    pv = setup.get("pedestrian_velocity")
+    if pv is not None:
+        vx, vy, vz = (float(c) for c in pv)
+        d.add("INITIAL_VELOCITY_GENERATION", id=PEDESTRIAN_SET, styp=1, vx=vx, vy=vy, vz=vz)
     g = setup["ground"]
     d.add(
         "RIGIDWALL_PLANAR_ID",

@@ -1,0 +1,101 @@
+"""The study's tidy table: one row per run x case (factor levels, responses, quality, status, wall).
+
+Responses per case (units as in the results: ms, m/s, mm, kN, kg): C, H, HIT, HIVel, WAD; the peak
+|force| of every force group (``peak_<GROUP>_kN``); the four thesis 2.2.5 quality figures
+(``q_hourglass``, ``q_total_energy``, ``q_initial_contact``, ``q_added_mass``, fractions, limits of
+rule set tb024-v1-am50); deleted HBM mass at the end (``deleted_mass_kg``); kernel steps and wall.
+CSV always; Parquet when pyarrow or fastparquet is importable (pandas needs one of them).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+
+RESPONSES = ("hit_ms", "hivel", "wad_mm", "c_ms", "h_ms")
+
+
+def _num(v) -> float | None:
+    if v is None:
+        return None
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def case_rows(res) -> list[dict]:
+    """Rows of a finished pipeline run (:class:`pedcert.loadcase.pipeline.RunResult`)."""
+    from pedcert import criteria
+    from pedcert.rules.ruleset import load_ruleset
+
+    rs = load_ruleset("tb024-v1-am50")
+    limits = {
+        "hourglass": float(rs.value("quality.hourglass_max_share")),
+        "total_energy": float(rs.value("quality.total_energy_max_deviation")),
+        "initial_contact": float(rs.value("quality.initial_contact_max_share")),
+        "added_mass": float(rs.value("quality.added_mass_max_share")),
+    }
+    window = float(rs.value("quality.initial_contact_window_ms"))
+    rows = []
+    cases = res.results.cases if res.results is not None else {}
+    for o in res.outcomes:
+        row = {
+            "case": o.case,
+            "case_status": o.status,
+            "message": o.message,
+            "c_ms": _num(o.c_ms),
+            "h_ms": _num(o.h_ms),
+            "hit_ms": _num(o.hit_ms),
+            "hivel": _num(o.hivel),
+            "wad_mm": _num(o.wad_mm),
+            "case_wall_s": float(o.wall_s),
+        }
+        cr = cases.get(o.case)
+        if cr is not None:
+            for name, f in sorted(cr.forces.items()):
+                f = np.asarray(f, float)
+                row[f"peak_{name}_kN"] = float(np.max(np.abs(f))) if f.size else None
+            for q in criteria.quality_figures(cr, limits, window):
+                row[f"q_{q.name}"] = _num(q.value)
+            dm = cr.deleted_mass_kg
+            row["deleted_mass_kg"] = float(dm[-1]) if dm is not None and len(dm) else 0.0
+            am = cr.added_mass_kg
+            row["model_added_mass_kg"] = float(np.max(am)) if am is not None and len(am) else None
+            row["steps"] = int(cr.provenance.get("steps", 0) or 0)
+        rows.append(row)
+    return rows
+
+
+def tidy_rows(records: list[dict], factors: list) -> list[dict]:
+    """One row per run x case from the run records, in point order; a failed run without case rows
+    gives one row per planned case with its status."""
+    out = []
+    for rec in sorted(records, key=lambda r: r["index"]):
+        base = {"run": rec["index"], "key": rec.get("key"), **{f.name: rec["point"][f.name] for f in factors}}
+        base.update(status=rec["status"], run_message=rec.get("message", ""), run_wall_s=rec.get("wall_s"))
+        rows = rec.get("rows") or [{"case": None, "case_status": rec["status"]}]
+        out += [{**base, **r} for r in rows]
+    return out
+
+
+def write_table(rows: list[dict], out: Path) -> dict[str, Path]:
+    """study.csv always, study.parquet when a Parquet engine is importable."""
+    import pandas as pd
+
+    df = pd.DataFrame(rows)
+    files = {"csv": Path(out) / "study.csv"}
+    # repr-exact floats, so that two runs of a study compare bit for bit in the CSV
+    df.to_csv(files["csv"], index=False, float_format="%.17g")
+    if parquet_engine() is not None:
+        files["parquet"] = Path(out) / "study.parquet"
+        df.to_parquet(files["parquet"], index=False)
+    return files
+
+
+def parquet_engine() -> str | None:
+    for name in ("pyarrow", "fastparquet"):
+        if importlib.util.find_spec(name) is not None:
+            return name
+    return None

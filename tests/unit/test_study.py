@@ -1,0 +1,279 @@
+"""`pedcert study` (issue 19): study files, designs, factor wiring, content-addressed runs, executors.
+
+The runs are FCR40 on a 60 mm GV mesh for 0.8 ms: the legs touch the bumper (C at 0.7 ms) and the
+run ends before any head contact (status no_head_impact, a result of the table, not a failure).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from pedcert.cli import app
+from pedcert.study.design import expand
+from pedcert.study.spec import StudyError, key_line, load_study
+
+runner = CliRunner()
+
+TINY = """\
+[study]
+name = "tiny"
+cases = ["FCR40"]
+design = "grid"
+
+[settings]
+t_end = 0.8
+element_size = 60.0
+
+[factors.mu]
+kind = "friction"
+levels = LEVELS
+"""
+
+
+def write(tmp_path: Path, text: str, name: str = "s.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+# ------------------------------------------------------------------ study files and designs
+
+
+def test_key_line_finds_keys_headers_and_array_tables():
+    text = '[study]\nname = "x"\n\n[factors.a]\nkind = "friction"\nlevels = [1]\n'
+    text += "[[points]]\na = 1\n[[points]]\na = 2\n"
+    assert key_line(text, "study.name") == 2
+    assert key_line(text, "factors.a.levels") == 6
+    assert key_line(text, "factors.a") == 4
+    assert key_line(text, "points.1.a") == 10
+    assert key_line(text, "factors.b") == 0
+
+
+@pytest.mark.parametrize(
+    ("body", "where", "words"),
+    [
+        ('design = "sobol"', "s.toml:4: study.design", "'sobol' is not a design"),
+        ('colour = "red"', "s.toml:4: study.colour", "unknown key"),
+    ],
+)
+def test_bad_study_key_exits_2_naming_key_and_line(tmp_path, body, where, words):
+    text = f'[study]\nname = "x"\ncases = ["FCR40"]\n{body}\n\n'
+    text += '[factors.mu]\nkind = "friction"\nlevels = [0.3]\n'
+    r = runner.invoke(app, ["study", str(write(tmp_path, text))])
+    assert r.exit_code == 2, r.output
+    assert where in r.output and words in r.output
+
+
+def test_bad_factor_kind_level_and_unknown_case_name_their_lines(tmp_path):
+    cases = [
+        (TINY.replace("friction", "posture").replace("LEVELS", "[1]"), "s.toml:11: factors.mu.kind",
+         "not supported"),
+        (TINY.replace("LEVELS", "[0.3, -1]"), "s.toml:12: factors.mu.levels", "must be >= 0"),
+        (TINY.replace("LEVELS", '[0.3, "a"]'), "s.toml:12: factors.mu.levels", "is not a number"),
+        (TINY.replace('["FCR40"]', '["FCR45"]').replace("LEVELS", "[1]"), "s.toml:3: study.cases",
+         "unknown load case 'FCR45'"),
+        (TINY.replace("friction", "collision_speed").replace("LEVELS", "[35]"),
+         "s.toml:12: factors.mu.levels", "35 km/h is not a TB 024 speed"),
+        (TINY.replace("t_end", "t_stop").replace("LEVELS", "[1]"), "s.toml:7: settings.t_stop",
+         "unknown run setting"),
+    ]  # fmt: skip
+    for text, where, words in cases:
+        with pytest.raises(StudyError) as e:
+            load_study(write(tmp_path, text))
+        assert where in str(e.value) and words in str(e.value), str(e.value)
+
+
+def test_unknown_joint_is_bad_input_before_any_run(tmp_path):
+    text = TINY.replace('kind = "friction"', 'kind = "joint_stiffness"\njoint = "wrist_r"').replace(
+        "LEVELS", "[1, 2]"
+    )
+    r = runner.invoke(app, ["study", str(write(tmp_path, text)), "--out", str(tmp_path / "o")])
+    assert r.exit_code == 2, r.output
+    assert "s.toml:12: factors.mu.joint" in r.output and "no joint stiffness titled 'wrist_r'" in r.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_designs_expand_into_the_right_runs(tmp_path):
+    """grid 2 x 3 = 6; ofat 1 + (2 - 1) + (3 - 1) = 4; lhs: one sample per stratum of each factor."""
+    f2 = '[factors.a]\nkind = "friction"\nlevels = [0.3, 0.5]\n'
+    f3 = '[factors.b]\nkind = "element_size"\nlevels = [40, 60, 30]\nbaseline = 40\n'
+    head = '[study]\nname = "x"\ncases = ["FCR40"]\n'
+    grid = load_study(write(tmp_path, head + 'design = "grid"\n' + f2 + f3))
+    assert [(p["a"], p["b"]) for p in expand(grid)] == [
+        (0.3, 40), (0.3, 60), (0.3, 30), (0.5, 40), (0.5, 60), (0.5, 30)
+    ]  # fmt: skip
+    ofat = load_study(write(tmp_path, head + 'design = "ofat"\n' + f2 + f3))
+    assert [(p["a"], p["b"]) for p in expand(ofat)] == [(0.3, 40), (0.5, 40), (0.3, 60), (0.3, 30)]
+    lhs_text = head + 'design = "lhs"\nsamples = 5\nseed = 7\n'
+    lhs_text += '[factors.a]\nkind = "friction"\nrange = [0.1, 0.6]\n'
+    lhs_text += '[factors.b]\nkind = "element_size"\nrange = [30, 60]\n'
+    lhs = expand(load_study(write(tmp_path, lhs_text)))
+    assert len(lhs) == 5
+    for name, lo, hi in (("a", 0.1, 0.6), ("b", 30.0, 60.0)):
+        strata = sorted(int((p[name] - lo) / (hi - lo) * 5) for p in lhs)
+        assert strata == [0, 1, 2, 3, 4]
+    assert lhs == expand(load_study(write(tmp_path, lhs_text)))  # the seed makes it repeatable
+
+
+def test_bundled_studies_parse_and_expand():
+    """The thesis chapter 5 studies: stiffness (baseline, all areas, each area alone: 7 runs of FCR40)
+    and the walking pedestrian (0 and 5.1 km/h on FCR40 and SUV40)."""
+    from pedcert.data import reference_file
+
+    st = load_study(reference_file("studies", "fcr40_vehicle_stiffness.toml"))
+    pts = expand(st)
+    assert st.cases == ["FCR40"] and len(pts) == 7
+    names = [f.name for f in st.factors]
+    assert pts[0] == dict.fromkeys(names, 1.0)
+    assert pts[1] == dict.fromkeys(names, 10.0)
+    alone = [[n for n in names if p[n] == 10.0] for p in pts[2:]]
+    assert alone == [[n] for n in names]
+    walk = load_study(reference_file("studies", "initial_velocity.toml"))
+    assert walk.cases == ["FCR40", "SUV40"] and [p["v_ped"] for p in expand(walk)] == [0.0, 5.1]
+
+
+# ------------------------------------------------------------------ factor wiring into the decks
+
+
+def test_factors_land_in_the_written_decks(tmp_path):
+    """T1 x 10 on the bonnet leading edge: the foam_bonnet_lead curve becomes s + 9 T1 min(e, E1) (the
+    other areas unchanged); friction and penalty scale on the PV contacts; the walking velocity
+    5.1 km/h = 1.41667 mm/ms along -y on the pedestrian part set."""
+    from pedcert.deck import read_deck
+    from pedcert.loadcase.runner import DEFAULT_SETTINGS
+    from pedcert.study.runs import RunTask, write_run_decks
+    from pedcert.vehicles.materials import vehicle_materials
+
+    text = """[study]\nname = "w"\ncases = ["FCR40"]\ndesign = "grid"\n[settings]\nelement_size = 60.0
+[factors.ble]\nkind = "vehicle_stiffness"\narea = "bonnet_lead"\nlevels = [10]
+[factors.mu]\nkind = "friction"\nlevels = [0.5]
+[factors.k]\nkind = "contact_penalty_scale"\nlevels = [2]
+[factors.v]\nkind = "pedestrian_speed"\nlevels = [5.1]
+"""
+    st = load_study(write(tmp_path, text))
+    task = RunTask(0, expand(st)[0], st, tmp_path / "o", {**DEFAULT_SETTINGS, **st.settings})
+    key, run_dir, *_ = write_run_decks(task)
+    master = read_deck(run_dir / "decks" / "FCR40.k")
+    mats = {m.title.strip(): m for m in master.materials.values()}
+    ref = vehicle_materials("FCR")
+    for area, s in (("bonnet_lead", 10.0), ("bumper", 1.0)):
+        c = master.curves[int(mats[f"foam_{area}"]["lcid"])]
+        base = ref[f"foam_{area}"].curve
+        t1 = base[1, 1] / base[1, 0]
+        want = base[:, 1] + (s - 1.0) * t1 * np.minimum(base[:, 0], base[1, 0])
+        np.testing.assert_allclose(c.sfo * (np.asarray(c.o) + c.offo), want, rtol=1e-6)
+        assert float(mats[f"foam_{area}"]["e"]) == pytest.approx(s * t1, rel=1e-6)
+    pv = [r for r in master.setup if r.keyword.startswith("CONTACT_AUTOMATIC") and r.title.startswith("PV_")]
+    assert len(pv) == 4 and all((r["fs"], r["fd"], r["sfs"], r["sfm"]) == (0.5, 0.5, 2.0, 2.0) for r in pv)
+    vel = [r for r in master.setup if r.keyword == "INITIAL_VELOCITY_GENERATION" and r["id"] == 9003]
+    assert len(vel) == 1 and vel[0]["vy"] == pytest.approx(-5.1 / 3.6) and vel[0]["vx"] == 0.0
+    # the same point again: the same decks, the same key
+    assert write_run_decks(RunTask(1, task.point, st, tmp_path / "o", task.settings))[0] == key
+
+
+def test_joint_and_flesh_scales_keep_the_preload(tmp_path):
+    """Joint: M(phi) -> M(0) + 2 (M(phi) - M(0)): the value at phi = 0 (the standing preload) stays.
+    Flesh: stress x 0.5 at every strain."""
+    from pedcert.deck import read_deck
+    from pedcert.loadcase.pedestrian_input import load_pedestrian
+    from pedcert.study.factors import scale_flesh, scale_joint_stiffness
+
+    ped = load_pedestrian()
+    deck = ped.deck
+    rec = next(r for r in deck.joint_stiffness.values() if r.title.strip() == "lumbar")
+    c = deck.curves[int(rec["lcidph"])]
+    x0, y0 = np.asarray(c.a, float) * c.sfa, c.sfo * (np.asarray(c.o, float) + c.offo)
+    m0 = np.interp(0.0, x0, y0)
+    scale_joint_stiffness(deck, "lumbar", 2.0)
+    y1 = c.sfo * (np.asarray(c.o, float) + c.offo)
+    np.testing.assert_allclose(y1, m0 + 2.0 * (y0 - m0), rtol=1e-12, atol=1e-12)
+    assert np.interp(0.0, x0, y1) == pytest.approx(m0)
+    head = [m for m in deck.materials.values() if m.title.strip() == "flesh head"]
+    fc = deck.curves[int(head[0]["lcid"])]
+    before = np.asarray(fc.o, float).copy()
+    scale_flesh(deck, "head", 0.5)
+    np.testing.assert_allclose(np.asarray(fc.o, float), 0.5 * before)
+    with pytest.raises(ValueError, match="no \\*MAT_LOW_DENSITY_FOAM titled 'flesh tail'"):
+        scale_flesh(deck, "tail", 2.0)
+    del read_deck
+
+
+# ------------------------------------------------------------------ runs: executors, resume, failure
+
+
+@pytest.fixture(scope="module")
+def local_study(tmp_path_factory):
+    pytest.importorskip("pedcert._core", reason="the compiled kernel is not built")
+    d = tmp_path_factory.mktemp("study")
+    f = write(d, TINY.replace("LEVELS", "[0.3, 0.6]"))
+    r = runner.invoke(app, ["study", str(f), "--out", str(d / "local"), "--workers", "2"])
+    return d, f, r
+
+
+def _table(out: Path) -> pd.DataFrame:
+    df = pd.read_csv(out / "study.csv")
+    return df.drop(columns=[c for c in df.columns if "wall" in c])
+
+
+def test_local_study_writes_table_report_and_rerunnable_decks(local_study):
+    d, _, r = local_study
+    assert r.exit_code == 0, r.output
+    out = d / "local"
+    df = pd.read_csv(out / "study.csv")
+    assert list(df["mu"]) == [0.3, 0.6] and set(df["case_status"]) == {"no_head_impact"}
+    assert df["c_ms"].notna().all() and (df["peak_LEGS_BUMPER_kN"] > 0).all()
+    assert {"q_hourglass", "q_added_mass", "deleted_mass_kg", "run_wall_s"} <= set(df.columns)
+    assert (out / "study.html").read_text().count("<tr><td>") == 2
+    assert (out / "study_responses.png").is_file()
+    for key in df["key"]:
+        assert (out / "runs" / key / "decks" / "FCR40.k").is_file()
+        assert json.loads((out / "runs" / key / "result.json").read_text())["status"] == "done"
+
+
+def test_dask_local_cluster_gives_bit_identical_results(local_study):
+    pytest.importorskip("distributed")
+    d, f, _ = local_study
+    args = ["study", str(f), "--out", str(d / "dask"), "--executor", "dask", "--workers", "2"]
+    r = runner.invoke(app, args)
+    assert r.exit_code == 0, r.output
+    a, b = _table(d / "local"), _table(d / "dask")
+    pd.testing.assert_frame_equal(a, b, check_exact=True)
+    assert (d / "local" / "study.csv").read_text().count(",") > 0
+
+
+def test_resume_runs_only_what_is_not_finished(local_study):
+    """A killed study leaves runs without result.json: a rerun runs exactly those, and a study with
+    one more level runs only the new run (content addressing). No run is done twice."""
+    d, f, _ = local_study
+    out = d / "local"
+    keys = list(pd.read_csv(out / "study.csv")["key"])
+    (out / "runs" / keys[1] / "result.json").unlink()  # as if killed while running
+    r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "2"])
+    assert r.exit_code == 0 and "1 executed, 1 finished before" in r.output, r.output
+    pd.testing.assert_frame_equal(_table(out), _table(d / "dask"), check_exact=True)
+    f3 = write(d, TINY.replace("LEVELS", "[0.3, 0.6, 0.45]"), "s3.toml")
+    r = runner.invoke(app, ["study", str(f3), "--out", str(out), "--workers", "2"])
+    assert r.exit_code == 0 and "1 executed, 2 finished before" in r.output, r.output
+    assert len(list((out / "runs").iterdir())) == 3
+
+
+def test_a_failing_run_is_isolated_and_exits_3(tmp_path):
+    """tssfac 6 is a deck the kernel refuses (TSSFAC > 1 diverges): that run fails with its message,
+    the other finishes, the study exits 3; a rerun does not run the failed one again."""
+    pytest.importorskip("pedcert._core", reason="the compiled kernel is not built")
+    text = TINY.replace('kind = "friction"', 'kind = "setting"\nkey = "tssfac"').replace("LEVELS", "[0.9, 6]")
+    f = write(tmp_path, text)
+    r = runner.invoke(app, ["study", str(f), "--out", str(tmp_path / "o"), "--workers", "2"])
+    assert r.exit_code == 3, r.output
+    assert "TSSFAC = 6: the kernel takes 0 < TSSFAC <= 1" in r.output
+    df = pd.read_csv(tmp_path / "o" / "study.csv")
+    assert list(df["status"]) == ["done", "failed"]
+    assert list(df["case_status"]) == ["no_head_impact", "error"]
+    r = runner.invoke(app, ["study", str(f), "--out", str(tmp_path / "o"), "--workers", "1"])
+    assert r.exit_code == 3 and "0 executed, 2 finished before" in r.output, r.output
