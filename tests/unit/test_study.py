@@ -277,3 +277,22 @@ def test_a_failing_run_is_isolated_and_exits_3(tmp_path):
     assert list(df["case_status"]) == ["no_head_impact", "error"]
     r = runner.invoke(app, ["study", str(f), "--out", str(tmp_path / "o"), "--workers", "1"])
     assert r.exit_code == 3 and "0 executed, 2 finished before" in r.output, r.output
+
+
+def test_main_effects_recover_a_plane_and_the_tornado_renders(tmp_path):
+    """HIT = 100 + 3 a - 2 b on a 2 x 3 grid (a in [0.3, 0.5], b in [30, 60]): effects 3 * 0.2 = 0.6
+    and -2 * 30 = -60 exactly; a case without values has no effects."""
+    from pedcert.study.report import main_effects, plot_tornado
+    from pedcert.study.spec import Factor
+
+    fs = [Factor("a", "friction", {}, (0.3, 0.5)), Factor("b", "element_size", {}, (30.0, 45.0, 60.0))]
+    rows = [
+        {"case": "FCR40", "a": a, "b": b, "hit_ms": 100 + 3 * a - 2 * b, "hivel": 10.0 + a}
+        for a in (0.3, 0.5)
+        for b in (30.0, 45.0, 60.0)
+    ]
+    eff = main_effects(rows, fs, "FCR40", "hit_ms")
+    assert eff["a"] == pytest.approx(0.6, abs=1e-9) and eff["b"] == pytest.approx(-60.0, abs=1e-9)
+    assert main_effects(rows, fs, "SUV40", "hit_ms") == {}
+    path, effects = plot_tornado(rows, fs, tmp_path / "t.png")
+    assert path.is_file() and effects[("FCR40", "hivel")]["a"] == pytest.approx(0.2)
