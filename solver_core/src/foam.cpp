@@ -7,25 +7,22 @@
 namespace pedcert {
 
 double foam_curve(const MaterialModel& mm, int64_t mat, double ec, double* slope, double* energy) {
-  const double T1 = mm.p(mat, kT1), T2 = mm.p(mat, kT2), T3 = mm.p(mat, kT3);
-  const double E1 = mm.p(mat, kE1), E2 = mm.p(mat, kE2);
-  const double s1 = T1 * E1, s2 = s1 + T2 * (E2 - E1);
-  const double w1 = 0.5 * T1 * E1 * E1, w2 = w1 + 0.5 * (s1 + s2) * (E2 - E1);
-  if (ec <= E1) {
-    *slope = T1;
-    *energy = 0.5 * T1 * ec * ec;
-    return T1 * ec;
+  const int64_t a = mm.curve_ptr[mat], n = mm.curve_ptr[mat + 1] - a;
+  const double* x = &mm.curve_x[a];
+  const double* t = &mm.curve_y[a];
+  // Knot stress s and energy w summed segment by segment, in the order (and so with the rounding)
+  // of the three-slope formula this generalises: s1 = T1 E1, w1 = T1 E1^2 / 2, ...
+  double s = 0.0, w = 0.0;
+  int64_t j = 0;
+  for (; j + 1 < n && ec > x[j + 1]; ++j) {
+    const double s_next = s + t[j] * (x[j + 1] - x[j]);
+    w = w + 0.5 * (s + s_next) * (x[j + 1] - x[j]);
+    s = s_next;
   }
-  if (ec <= E2) {
-    const double d = ec - E1;
-    *slope = T2;
-    *energy = w1 + s1 * d + 0.5 * T2 * d * d;
-    return s1 + T2 * d;
-  }
-  const double d = ec - E2;
-  *slope = T3;
-  *energy = w2 + s2 * d + 0.5 * T3 * d * d;
-  return s2 + T3 * d;
+  const double d = ec - x[j];
+  *slope = t[j];
+  *energy = w + s * d + 0.5 * t[j] * d * d;
+  return s + t[j] * d;
 }
 
 double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], double sig[6], double& wmax,
@@ -41,7 +38,8 @@ double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], doub
   eig.computeDirect(b);
   const Eigen::Vector3d lam2 = eig.eigenvalues();
   const Matrix3d& n = eig.eigenvectors();
-  const double T1 = mm.p(mat, kT1), AB = mm.p(mat, kAB);
+  const double T1 = mm.curve_y[mm.curve_ptr[mat]], TC = mm.p(mat, kTC);
+  const double HU = mm.p(mat, kHU), shape = mm.p(mat, kShape);
   double lam[3], Tn[3], slope[3];
   double W = 0.0;
   for (int i = 0; i < 3; ++i) {
@@ -51,19 +49,22 @@ double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], doub
       double w = 0.0;
       Tn[i] = -foam_curve(mm, mat, -e, &slope[i], &w);
       W += w;
-    } else {
+    } else if (T1 * e < TC) {
       Tn[i] = T1 * e;
       slope[i] = T1;
+    } else {  // tension cut-off (FAIL = 0: the stress stays at TC)
+      Tn[i] = TC;
+      slope[i] = 0.0;
     }
   }
   double h = 1.0, dh_scale = 0.0;
   if (W >= wmax) {
     wmax = W;  // on the loading curve
   } else if (wmax > 0.0) {
-    const double pexp = AB / (1.0 - AB);
-    const double r = W / wmax;
-    h = std::pow(r, pexp);
-    dh_scale = r > 0.0 ? pexp * h / W : 0.0;  // dh/dW
+    // h = HU + (1 - HU) g with g = r^SHAPE: for HU = 0 exactly g (0 + 1 g), the AB law's value.
+    const double r = W / wmax, g = std::pow(r, shape);
+    h = HU + (1.0 - HU) * g;
+    dh_scale = r > 0.0 ? (1.0 - HU) * shape * g / W : 0.0;  // dh/dW
   }
   double tangent = T1, loading = T1;
   for (int i = 0; i < 3; ++i) {

@@ -38,11 +38,22 @@ static void check_material(const MaterialModel& mm, int64_t i) {
     }
   }
   if (t == kMatFoam) {
-    const double T1 = mm.p(i, kT1), T2 = mm.p(i, kT2), T3 = mm.p(i, kT3), E1 = mm.p(i, kE1), E2 = mm.p(i, kE2),
-                 AB = mm.p(i, kAB);
-    require(T1 > 0.0 && T2 >= 0.0 && T3 >= 0.0, "material_param", who + " (foam) needs T1 > 0, T2 >= 0, T3 >= 0");
-    require(E1 > 0.0 && E2 >= E1 && E2 < 1.0, "material_param", who + " (foam) needs 0 < E1 <= E2 < 1");
-    require(AB >= 0.0 && AB < 1.0, "material_param", who + " (foam) needs 0 <= AB < 1");
+    const int64_t a = mm.curve_ptr[i], b = mm.curve_ptr[i + 1];
+    require(b > a, "material_curve_ptr", who + " (foam) has no loading curve");
+    require(mm.curve_x[a] == 0.0, "material_curve_x", who + " (foam): the loading curve must start at strain 0");
+    require(mm.curve_y[a] > 0.0, "material_curve_y", who + " (foam): the first slope must be positive");
+    for (int64_t j = a; j < b; ++j) {
+      require(mm.curve_y[j] >= 0.0, "material_curve_y",
+              who + " (foam): the loading curve must not fall (slopes >= 0)");
+      require(mm.curve_x[j] < 1.0, "material_curve_x", who + " (foam): knot strains must be below 1");
+      if (j > a)
+        require(mm.curve_x[j] >= mm.curve_x[j - 1] && mm.curve_x[j] > 0.0, "material_curve_x",
+                who + " (foam): knot strains must increase from 0");
+    }
+    const double HU = mm.p(i, kHU), shape = mm.p(i, kShape), TC = mm.p(i, kTC);
+    require(HU >= 0.0 && HU <= 1.0, "material_param", who + " (foam) needs 0 <= HU <= 1 (column 3)");
+    require(shape >= 0.0, "material_param", who + " (foam) needs SHAPE >= 0 (column 4)");
+    require(TC > 0.0, "material_param", who + " (foam) needs a positive tension cut-off TC (column 5)");
   }
 }
 
@@ -225,20 +236,23 @@ void shell_update(const MaterialModel& mm, int64_t mat, const double de[5], doub
 // uniform-dilatation checkerboard, omega = 2 sqrt(3K / rho) / L, so solids use 3K = E / (1 - 2 nu)
 // rather than lambda + 2 mu (equal for nu = 0); shells likewise use the biaxial membrane modulus
 // E / (1 - nu) rather than E / (1 - nu^2). Both keep tssfac = 0.9 stable for nu > 0.
+// The foam's first slope (its tension and initial compression modulus).
+static double foam_first_slope(const MaterialModel& mm, int64_t mat) { return mm.curve_y[mm.curve_ptr[mat]]; }
+
 double wave_modulus_solid(const MaterialModel& mm, int64_t mat) {
-  if (mm.type[mat] == kMatFoam) return mm.p(mat, kT1);
+  if (mm.type[mat] == kMatFoam) return foam_first_slope(mm, mat);
   if (mm.type[mat] == kMatNull) return 0.0;
   return mm.p(mat, kE) / (1.0 - 2.0 * mm.p(mat, kNu));
 }
 
 double wave_modulus_shell(const MaterialModel& mm, int64_t mat) {
-  if (mm.type[mat] == kMatFoam) return mm.p(mat, kT1);
+  if (mm.type[mat] == kMatFoam) return foam_first_slope(mm, mat);
   if (mm.type[mat] == kMatNull) return 0.0;
   return mm.p(mat, kE) / (1.0 - mm.p(mat, kNu));
 }
 
 double constrained_modulus(const MaterialModel& mm, int64_t mat) {
-  if (mm.type[mat] == kMatFoam) return mm.p(mat, kT1);
+  if (mm.type[mat] == kMatFoam) return foam_first_slope(mm, mat);
   if (mm.type[mat] == kMatNull) return 0.0;
   double lam, mu;
   lame(mm, mat, lam, mu);

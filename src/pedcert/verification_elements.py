@@ -315,7 +315,7 @@ def b6_foam(region: str) -> Foam:
     from pedcert.vehicles.tables import load_b6
 
     m = load_b6()[region]
-    return Foam(rho=m.RO, T1=m.T1, T2=m.T2, T3=m.T3, E1=m.E1, E2=m.E2, AB=m.AB)
+    return Foam.b6(rho=m.RO, T1=m.T1, T2=m.T2, T3=m.T3, E1=m.E1, E2=m.E2, AB=m.AB)
 
 
 def foam_cycle(mat: Foam, form: int, strain_max: float, threads: int = 1) -> tuple[KernelHistory, dict]:
@@ -385,7 +385,7 @@ def foam_figures(mat: Foam, label: str, strain_max: float, threads: int = 1) -> 
                 f"{label}, form {form}",
                 "dissipated energy fraction",
                 float(eint[-1] / eint.max()),
-                mat.AB,
+                mat.dissipated_fraction,
                 TOL_FOAM_AB,
             )
         )
@@ -399,6 +399,17 @@ def foam_b6_bumper(threads: int = 1) -> list[Figure]:
     so E_int at the end over E_int at maximum compression = AB = 0.95. One-point (form 1) and
     selective-reduced (form 2) hexahedra."""
     return foam_figures(b6_foam("bumper"), "B-6 bumper foam 90 % cycle", 0.9, threads)
+
+
+def foam_nonlinear_curve(threads: int = 1) -> list[Figure]:
+    """*MAT_LOW_DENSITY_FOAM with a 12-point loading curve (a seat-foam-like shape: stiff start, soft
+    plateau, compaction; test data, not thesis data), HU = 0.2, SHAPE = 3, compressed to 85 % and
+    released. Closed form (foam.hpp): loading nominal stress = the curve's value; a full unload
+    dissipates (1 - HU) SHAPE / (SHAPE + 1) = 0.6 of the loading energy."""
+    x = [0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+    y = [0.0, 4e-6, 6e-6, 6.5e-6, 7e-6, 7.6e-6, 8.5e-6, 1.0e-5, 1.4e-5, 2.4e-5, 5.5e-5, 1.8e-4]
+    foam = Foam.from_curve(4.0e-8, x, y, hu=0.2, shape=3.0)
+    return foam_figures(foam, "12-point foam, HU 0.2 SHAPE 3, 85 % cycle", 0.85, threads)
 
 
 def foam_block_compression(threads: int = 1, strain_end: float = 0.8, t_end: float = 40.0) -> list[Figure]:
@@ -552,6 +563,7 @@ CASES = [
     patch_tests,
     plastic_hardening,
     foam_b6_bumper,
+    foam_nonlinear_curve,
     foam_block_compression,
     mass_scaling,
 ]

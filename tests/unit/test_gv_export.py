@@ -69,7 +69,10 @@ def test_materials_and_rigid_body(rds_deck):
     bumper = next(r for r in foam if r.title.strip() == "foam_bumper")
     curve = deck.curves[bumper["lcid"]]
     assert curve.x[1] == b6["bumper"].E1 and curve.y[1] == pytest.approx(b6["bumper"].T1 * b6["bumper"].E1)
-    assert bumper["hu"] == pytest.approx(1 - b6["bumper"].AB)
+    # LS-DYNA's unloading factor 1 - (1 - HU)(1 - (W/Wmax)^SHAPE) with HU = 0, SHAPE = AB / (1 - AB):
+    # a full unload dissipates (1 - HU) SHAPE / (SHAPE + 1) = AB (issue 21; before: HU = 1 - AB).
+    assert bumper["hu"] == 0.0
+    assert bumper["shape"] / (bumper["shape"] + 1.0) == pytest.approx(b6["bumper"].AB, rel=1e-12)
     skel = ex.skeleton_pid(mesh)
     merged = {r["pidc"] for r in deck.rigid_merges if r["pidl"] == skel}
     assert merged == {ex.part_id(mesh, i) for i in mesh.rigid_bodies["vehicle"]} - {skel}

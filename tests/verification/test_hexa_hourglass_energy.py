@@ -32,7 +32,7 @@ from pedcert.simulate import run_model
 
 A = 10.0  # mm
 # A foam of the table B-6 kind (GPa, strains): soft plateau, stiff compaction beyond 60 %.
-FOAM = Foam(rho=5.0e-8, T1=2.0e-3, T2=2.0e-4, T3=2.0e-2, E1=0.05, E2=0.6, AB=0.5)
+FOAM = Foam.b6(rho=5.0e-8, T1=2.0e-3, T2=2.0e-4, T3=2.0e-2, E1=0.05, E2=0.6, AB=0.5)
 
 
 def _run():
@@ -64,7 +64,7 @@ def test_foam_hourglass_work_stays_non_negative_through_compaction_and_rebound()
     z = h.node_x[:, :, 2].mean(axis=1)
     strain = 1.0 - z / A
     # the case reaches the compaction slope and rebounds (else it does not test a falling tangent)
-    assert strain.max() > FOAM.E2
+    assert strain.max() > FOAM.strain[2]
     assert h.node_v[-1, :, 2].mean() > 0.0
     e_hg = h.channels["energy_hourglass"]
     e0 = h.channels["energy_total"][0]

@@ -22,7 +22,7 @@ def test_b6_bumper_foam_cycle():
 
 def test_generic_foam_other_dissipation():
     """A different AB (0.6) and curve, to 75 %: the unloading rule is not tuned to 0.95."""
-    foam = Foam(rho=3e-8, T1=2e-4, T2=1e-5, T3=2e-3, E1=0.05, E2=0.6, AB=0.6)
+    foam = Foam.b6(rho=3e-8, T1=2e-4, T2=1e-5, T3=2e-3, E1=0.05, E2=0.6, AB=0.6)
     for fig in foam_figures(foam, "generic foam", 0.75):
         assert fig.passed, fig
 
@@ -34,13 +34,13 @@ def test_bad_foam_parameters_named():
     from pedcert.simulate import run_model
 
     nodes, elems = brick_mesh(1, 1, 1, 1.0, 1.0, 1.0)
-    foam = Foam(rho=7e-8, T1=1e-4, T2=1e-5, T3=1e-3, E1=0.5, E2=0.3, AB=0.95)
+    foam = Foam.b6(rho=7e-8, T1=1e-4, T2=1e-5, T3=1e-3, E1=0.5, E2=0.3, AB=0.95)
     model = FEModel(
         nodes=nodes,
         control=Control(t_end=0.01),
         stages=[MaterialTable([foam], [Part(0)]), HexaBlock(elems, [0])],
     )
-    with pytest.raises(ValueError, match="0 < E1 <= E2 < 1"):
+    with pytest.raises(ValueError, match="knot strains must increase from 0"):
         run_model(model)
 
 

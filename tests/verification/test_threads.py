@@ -26,7 +26,7 @@ def mixed_model(threads: int) -> FEModel:
     fixed[: len(hn)][hn[:, 2] == 0.0] = True
     part = np.where(np.arange(len(he)) % 2 == 0, 0, 1)
     mats = [
-        Foam(rho=7e-8, T1=6.337e-05, T2=7.743e-05, T3=5.127e-04, E1=0.2999, E2=0.8497, AB=0.95),
+        Foam.b6(rho=7e-8, T1=6.337e-05, T2=7.743e-05, T3=5.127e-04, E1=0.2999, E2=0.8497, AB=0.95),
         Elastic(rho=1e-6, E=1.0, nu=0.3),
         Plastic(rho=7.85e-6, E=210.0, nu=0.3, curve=((0.0, 0.2), (0.1, 0.3))),
     ]

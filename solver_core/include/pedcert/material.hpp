@@ -23,12 +23,10 @@ enum MaterialParam : int {
   kRho = 0,  // kg/mm^3, density (all but rigid)
   kE = 1,    // GPa, Young's modulus (elastic, plastic)
   kNu = 2,   // Poisson's ratio (elastic, plastic), 0 <= nu < 0.5
-  kT1 = 3,   // GPa, foam: nominal-stress slope up to strain E1 (also the tension modulus)
-  kT2 = 4,   // GPa, foam: slope from E1 to E2
-  kT3 = 5,   // GPa, foam: slope beyond E2
-  kE1 = 6,   // foam: nominal compressive strain at the first transition
-  kE2 = 7,   // foam: nominal compressive strain at the second transition
-  kAB = 8,   // foam: fraction of the loading energy dissipated on full unloading, [0, 1)
+  // Foam (*MAT_LOW_DENSITY_FOAM, foam.hpp); its loading curve is the material's curve (see curve_x/y).
+  kHU = 3,     // foam: hysteretic unloading factor HU, [0, 1] (1: no dissipation)
+  kShape = 4,  // foam: unloading shape factor SHAPE, >= 0
+  kTC = 5,     // GPa, foam: tension cut-off stress TC, > 0 (LS-DYNA default 1e20)
   kMatParams = 10
 };
 
@@ -36,9 +34,14 @@ struct MaterialModel {
   int64_t n = 0;
   std::vector<int64_t> type;       // (nm,) MaterialType
   std::vector<double> param;       // (nm, kMatParams), see MaterialParam
-  std::vector<int64_t> curve_ptr;  // (nm+1,) CSR offsets into curve_x/y (plastic: yield curve)
-  std::vector<double> curve_x;     // (nc,) effective plastic strain, from 0, increasing
-  std::vector<double> curve_y;     // (nc,) GPa, yield stress at curve_x
+  std::vector<int64_t> curve_ptr;  // (nm+1,) CSR offsets into curve_x/y
+  // Plastic: curve_x effective plastic strain from 0, increasing; curve_y GPa, yield stress there.
+  // Foam: curve_x nominal compressive strain of the loading curve's knots, from 0, increasing;
+  // curve_y GPa, the slope of the nominal stress from knot j to knot j + 1 (the last one continues
+  // beyond the last knot). Slopes, not stresses: the knot stresses are summed from them the one way
+  // (foam.cpp), so a curve read from a deck gives the stresses the three-slope law gave (issue 21).
+  std::vector<double> curve_x;     // (nc,)
+  std::vector<double> curve_y;     // (nc,)
   // Parts.
   int64_t npart = 0;
   std::vector<int64_t> part_material;  // (np,) material row
@@ -75,7 +78,7 @@ void solid_update(const MaterialModel& mm, int64_t mat, const double de[6], doub
 // xx yy xy (tensor) and yz zx (engineering shear). Transverse shear stays elastic with kappa = 5/6.
 void shell_update(const MaterialModel& mm, int64_t mat, const double de[5], double sig[5], double& ep);
 
-// Modulus for the CFL wave speed (GPa): solids 3K, shells E / (1 - nu); foam: T1 (see material.cpp).
+// Modulus for the CFL wave speed (GPa): solids 3K, shells E / (1 - nu); foam: its first slope (material.cpp).
 double wave_modulus_solid(const MaterialModel& mm, int64_t mat);
 double wave_modulus_shell(const MaterialModel& mm, int64_t mat);
 // Moduli that scale the hourglass stiffness: lambda + 2 mu (solids), E / (1 - nu^2) (shells).

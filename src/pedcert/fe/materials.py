@@ -2,7 +2,8 @@
 
 Units mm-ms-kg: density kg/mm^3, moduli and stresses GPa. Material kinds mirror the kernel's
 ``material_type`` codes (0 null, 1 elastic, 2 plastic, 3 foam, 4 rigid); each dataclass fills
-one row of ``material_param (nm, 10)``; yield curves go to ``material_curve_ptr/x/y`` (CSR).
+one row of ``material_param (nm, 10)``; yield curves and foam loading curves go to
+``material_curve_ptr/x/y`` (CSR).
 """
 
 from __future__ import annotations
@@ -64,37 +65,61 @@ class Plastic:
 
 @dataclass(frozen=True)
 class Foam:
-    """Low-density crushable foam read from thesis table B-6 (see solver_core/.../foam.hpp).
+    """Low-density foam, *MAT_LOW_DENSITY_FOAM as the kernel honours it (solver_core/.../foam.hpp).
 
-    Uniaxial nominal compressive stress piecewise linear in nominal strain: slope T1 to E1,
-    T2 to E2, T3 beyond (GPa); AB: fraction of loading energy dissipated on full unloading.
+    Loading: nominal compressive stress piecewise linear in nominal strain, segment j from knot
+    ``strain[j]`` (``strain[0] = 0``) with slope ``slope[j]`` (GPa); the last slope continues. Tension:
+    the first slope up to the cut-off ``tc`` (GPa). Unloading below the largest loading energy Wmax:
+    stress times HU + (1 - HU) (W / Wmax)^SHAPE, LS-DYNA's HU and SHAPE; a full unload dissipates
+    :attr:`dissipated_fraction` = (1 - HU) SHAPE / (SHAPE + 1) of the loading energy.
+
+    :meth:`b6` builds the thesis table B-6 reading (three slopes, a full unload dissipates AB);
+    :meth:`from_curve` a deck's N-point loading curve.
     """
 
     rho: float
-    T1: float
-    T2: float
-    T3: float
-    E1: float
-    E2: float
-    AB: float
+    strain: tuple[float, ...]
+    slope: tuple[float, ...]
+    hu: float = 1.0
+    shape: float = 1.0
+    tc: float = 1.0e20  # LS-DYNA's default TC: no cut-off
     code = 3
+
+    @classmethod
+    def b6(cls, rho: float, T1: float, T2: float, T3: float, E1: float, E2: float, AB: float) -> Foam:
+        """Table B-6: slope T1 to E1, T2 to E2, T3 beyond; AB dissipated on a full unload, i.e.
+        HU = 0, SHAPE = AB / (1 - AB) (then (1 - HU) SHAPE / (SHAPE + 1) = AB)."""
+        return cls(rho=rho, strain=(0.0, E1, E2), slope=(T1, T2, T3), hu=0.0, shape=AB / (1.0 - AB))
+
+    @classmethod
+    def from_curve(cls, rho: float, x, y, **kw) -> Foam:
+        """A loading curve's points (nominal strain from 0, nominal stress GPa): the slopes of its
+        segments; beyond the last point the last slope continues (so that point only sets it)."""
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        t = np.diff(y) / np.diff(x)
+        return cls(rho=rho, strain=tuple(x[:-1].tolist()), slope=tuple(t.tolist()), **kw)
+
+    @property
+    def dissipated_fraction(self) -> float:
+        return (1.0 - self.hu) * self.shape / (self.shape + 1.0)
 
     def row(self) -> np.ndarray:
         r = np.zeros(N_PARAM)
         r[0] = self.rho
-        r[3:9] = (self.T1, self.T2, self.T3, self.E1, self.E2, self.AB)
+        r[3:6] = (self.hu, self.shape, self.tc)
         return r
+
+    def kernel_curve(self) -> tuple[tuple[float, float], ...]:
+        """(knot strain, slope after it) rows for ``material_curve_x/y``."""
+        return tuple(zip(self.strain, self.slope, strict=True))
 
     def stress(self, strain: np.ndarray) -> np.ndarray:
         """Loading-curve nominal compressive stress (GPa) at nominal compressive strain."""
         e = np.asarray(strain, dtype=float)
-        s1 = self.T1 * self.E1
-        s2 = s1 + self.T2 * (self.E2 - self.E1)
-        return np.where(
-            e <= self.E1,
-            self.T1 * e,
-            np.where(e <= self.E2, s1 + self.T2 * (e - self.E1), s2 + self.T3 * (e - self.E2)),
-        )
+        x, t = np.asarray(self.strain), np.asarray(self.slope)
+        s = np.concatenate([[0.0], np.cumsum(t[:-1] * np.diff(x))])  # knot stresses
+        j = np.clip(np.searchsorted(x, e, side="left") - 1, 0, len(x) - 1)
+        return s[j] + t[j] * (e - x[j])
 
 
 @dataclass(frozen=True)
@@ -145,8 +170,8 @@ class MaterialTable:
                 raise ValueError(f"part {k}: material {p.material} is not in the table of {nm} materials")
         ptr, xs, ys = [0], [], []
         for m in self.materials:
-            if isinstance(m, Plastic):
-                for x, y in m.curve:
+            if isinstance(m, Plastic | Foam):
+                for x, y in m.curve if isinstance(m, Plastic) else m.kernel_curve():
                     xs.append(x)
                     ys.append(y)
             ptr.append(len(xs))

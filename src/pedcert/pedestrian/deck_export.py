@@ -131,20 +131,13 @@ def deck_foam_curve(tissue) -> tuple[np.ndarray, np.ndarray]:
 
 def deck_foam(seg, tissue):
     """The kernel Foam the compiler makes of the deck's *MAT_LOW_DENSITY_FOAM (pedcert.solve.compile
-    material(): three slopes of the 4-point curve, E1 E2 its inner strains, AB = 1 - HU)."""
+    low_density_foam(): the 4-point curve's three slopes; HU = 0, SHAPE = AB / (1 - AB) with the soft
+    tissue's AB = 1 - hu, so that a full unload dissipates AB as LS-DYNA reads the card)."""
     from pedcert.fe.materials import Foam
 
     x, y = deck_foam_curve(tissue)
-    t = np.diff(y) / np.diff(x)
-    return Foam(
-        rho=float(seg.flesh_density),
-        T1=float(t[0]),
-        T2=float(t[1]),
-        T3=float(t[2]),
-        E1=float(x[1]),
-        E2=float(x[2]),
-        AB=1.0 - float(tissue.hu),
-    )
+    ab = 1.0 - float(tissue.hu)
+    return Foam.from_curve(float(seg.flesh_density), x, y, hu=0.0, shape=ab / (1.0 - ab))
 
 
 def contact_part_id(seg) -> int:
@@ -251,10 +244,10 @@ def pedestrian_deck(model: PedestrianModel):
             title=f"flesh {seg.surface}",
             mid=fid,
             ro=foam.rho,
-            e=float(_sig(foam.T1, 7)),
+            e=float(_sig(foam.slope[0], 7)),
             lcid=FLESH_CURVE_BASE + pid,
-            hu=float(tissue.hu),
-            shape=1.0,
+            hu=foam.hu,
+            shape=foam.shape,
         )
         d.add_part(fid, f"{seg.name} flesh", secid=2, mid=fid)
         sid = SKIN_PART_BASE + pid

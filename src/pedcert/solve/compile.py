@@ -226,41 +226,7 @@ class _Compiler:
         if name == "MAT_LOW_DENSITY_FOAM":
             if has_shell:
                 raise err(mat, f"part {pid}: *MAT_LOW_DENSITY_FOAM needs solid elements")
-            require_default(
-                mat,
-                {
-                    "beta": 0.0,
-                    "damp": 0.0,
-                    "fail": 0.0,
-                    "bvflag": 0.0,
-                    "ed": 0.0,
-                    "beta1": 0.0,
-                    "kcon": 0.0,
-                    "ref": 0.0,
-                },
-            )
-            require_default(mat, {"tc": 1e20, "shape": 1.0})
-            c = _curve(self.deck, mat["lcid"], mat, "LCID")
-            x, y = np.asarray(c.x), np.asarray(c.y)
-            if len(x) != 4 or x[0] != 0.0 or y[0] != 0.0:
-                raise err(
-                    mat,
-                    f"LCID curve {mat['lcid']}: the kernel's foam is a three-slope loading curve; "
-                    "give 4 points starting at (0, 0)",
-                )
-            t = np.diff(y) / np.diff(x)
-            hu = float(mat.get("hu", 1.0))
-            if not 0.0 <= hu <= 1.0:
-                raise err(mat, f"HU={hu} must be in [0, 1]")
-            return Foam(
-                rho=rho,
-                T1=float(t[0]),
-                T2=float(t[1]),
-                T3=float(t[2]),
-                E1=float(x[1]),
-                E2=float(x[2]),
-                AB=1.0 - hu,
-            )
+            return self.low_density_foam(mat, rho)
         if name == "MAT_NULL":  # mass, no stiffness (e.g. a skin shell that carries a contact surface)
             require_default(mat, {"pc": 0.0, "mu": 0.0})
             return Null(rho=rho)
@@ -276,8 +242,49 @@ class _Compiler:
         raise err(
             mat,
             f"{name} is not supported by the kernel; supported: *MAT_ELASTIC, "
-            "*MAT_PIECEWISE_LINEAR_PLASTICITY, *MAT_LOW_DENSITY_FOAM (3-slope), *MAT_RIGID, *MAT_SPRING_*",
+            "*MAT_PIECEWISE_LINEAR_PLASTICITY, *MAT_LOW_DENSITY_FOAM, *MAT_RIGID, *MAT_SPRING_*",
         )
+
+    def low_density_foam(self, mat: Record, rho: float) -> Foam:
+        """*MAT_LOW_DENSITY_FOAM (MAT_057): LCID any non-decreasing piecewise-linear curve of nominal
+        stress against nominal strain in compression from (0, 0); HU and SHAPE as LS-DYNA's keyword
+        manual defines them (unloading stress = loading stress x (1 - (1 - HU)(1 - (W/Wmax)^SHAPE)));
+        TC the tension cut-off with FAIL = 0 (the stress stays at TC). The table B-6 reading "a full
+        unload dissipates AB" is HU = 0, SHAPE = AB / (1 - AB), which pedcert's writers write.
+        Tension follows the curve's first slope (E is the contact stiffness, as KCON when given)."""
+        require_default(mat, {"fail": 0.0}, "FAIL = 1 (tensile stress reset to zero) is not modelled")
+        require_default(mat, {"beta": 0.0, "beta1": 0.0}, "the decay constants of the viscoelastic unloading")
+        require_default(mat, {"damp": 0.0}, "the viscous damping term of the foam")
+        require_default(
+            mat, {"bvflag": 0.0}, "the bulk viscosity is *CONTROL_BULK_VISCOSITY's, on every solid"
+        )
+        require_default(mat, {"ed": 0.0}, "the optional Young's relaxation modulus")
+        require_default(mat, {"ref": 0.0}, "reference geometry")
+        c = _curve(self.deck, mat["lcid"], mat, "LCID")
+        x, y = np.asarray(c.x), np.asarray(c.y)
+        lc = f"LCID curve {mat['lcid']}"
+        # (the reader has checked that the strains increase strictly)
+        if len(x) < 2 or x[0] != 0.0 or y[0] != 0.0:
+            raise err(
+                mat,
+                f"{lc}: the foam's loading curve needs at least 2 points starting at (0, 0) "
+                "(compression positive; a tension branch is not read: tension follows the first slope)",
+            )
+        if np.any(np.diff(y) < 0.0):
+            k = int(np.flatnonzero(np.diff(y) < 0.0)[0]) + 1
+            raise err(mat, f"{lc}: the loading curve must not fall (point {k + 1}: {y[k]:g} < {y[k - 1]:g})")
+        if not y[1] > 0.0:
+            raise err(mat, f"{lc}: the first segment must rise (the tension and initial modulus)")
+        if x[-2] >= 1.0:
+            raise err(mat, f"{lc}: every segment must start below strain 1 (zero volume)")
+        hu, shape, tc = float(mat.get("hu", 1.0)), float(mat.get("shape", 1.0)), float(mat.get("tc", 1e20))
+        if not 0.0 <= hu <= 1.0:
+            raise err(mat, f"HU={hu} must be in [0, 1]")
+        if not shape >= 0.0:
+            raise err(mat, f"SHAPE={shape} must be >= 0")
+        if not tc > 0.0:
+            raise err(mat, f"TC={tc} must be > 0 (the tension cut-off stress)")
+        return Foam.from_curve(rho, x, y, hu=hu, shape=shape, tc=tc)
 
     # ------------------------------------------------------------------ elements
     def shell_thickness(self) -> np.ndarray:

@@ -440,7 +440,11 @@ class _Setup:
         mat = self.deck.materials[self.deck.parts[pid].mid]
         e, nu = float(mat.get("e", 0.0)), float(mat.get("pr", 0.0))
         if material_name(mat.keyword) == "MAT_LOW_DENSITY_FOAM":
+            # No lateral coupling; KCON, when given, is the foam's contact stiffness (LS-DYNA MAT_057).
+            # Without it LS-DYNA takes the curve's largest slope, the kernel E (a reading difference).
             nu = 0.0
+            if float(mat.get("kcon", 0.0)) > 0.0:
+                e = float(mat["kcon"])
         if not e > 0:
             raise err(mat, f"SOFT=0 contact on part {pid} needs its material's E > 0")
         return e / (3.0 * (1.0 - 2.0 * nu))

@@ -30,7 +30,10 @@ Run option -> keyword (what the kernel does with it, ``pedcert.solve`` honours e
   *MAT_PIECEWISE_LINEAR_PLASTICITY SIGY, ETAN (interface_materials.toml; hardening E ETAN/(E - ETAN)).
 * ``foam_form`` 1 | 2: *SECTION_SOLID ELFORM 1 (one point) or 2 (selective-reduced);
   *MAT_LOW_DENSITY_FOAM: table B-6 loading curve as *DEFINE_CURVE (nominal stress GPa / strain),
-  E = T1, HU = 1 - AB (the kernel's foam: three slopes from the curve, AB = 1 - HU), SHAPE 1.
+  E = T1, HU = 0, SHAPE = AB / (1 - AB): LS-DYNA's unloading stress factor 1 - (1 - HU)(1 - (W/Wmax)^SHAPE)
+  is then (W/Wmax)^SHAPE, which dissipates AB of the loading energy on a full unload, the table B-6
+  reading (``b6_unloading_shape``; before issue 21 the deck wrote HU = 1 - AB, SHAPE 1, which LS-DYNA
+  reads as a different law).
 * hourglass: *HOURGLASS IHQ = 4, QM = 0.1 on every deformable part. The kernel has one hourglass
   control, the Flanagan-Belytschko stiffness form of the one-point element (hexa: uniform-gradient B
   and the FB projection, k = QM G V B.B / 24; shells: stiffness form), which is LS-DYNA's IHQ = 4
@@ -114,6 +117,14 @@ RUN_DEFAULTS = {
     "end_stop_strain": None,
     "end_stop_vdc": 20.0,
 }
+
+
+def b6_unloading_shape(ab: float) -> float:
+    """SHAPE (with HU = 0) of the foam that dissipates ``ab`` of its loading energy on a full unload.
+    AB goes through 1 - round(1 - AB, 12), the value the decks before issue 21 carried as HU = 1 - AB,
+    so the kernel's exponent AB / (1 - AB) is the one it ran with, bit for bit."""
+    a = 1.0 - round(1.0 - float(ab), 12)
+    return a / (1.0 - a)
 
 
 def part_id(mesh: VehicleMesh, index: int) -> int:
@@ -227,8 +238,8 @@ def vehicle_deck(
                 ro=mat.rho,
                 e=mat.E,
                 lcid=lcid,
-                hu=round(1.0 - mat.energy_absorption, 12),
-                shape=1.0,
+                hu=0.0,
+                shape=b6_unloading_shape(mat.energy_absorption),
             )
         elif isinstance(mat, PlasticMaterial):
             deck.add(
