@@ -54,8 +54,9 @@ def bar_on_plate(v0: float = 10.0, t_end: float = 0.15, dt_out: float = 0.005) -
 
 
 def cube_on_wall(v0: float = 2.0, g: float = 0.05, t_end: float = 2.0, dt_out: float = 0.02) -> Deck:
-    """A rigid steel cube (10 mm, 2 x 2 x 2 hexahedra) 1 mm above a *RIGIDWALL_PLANAR at z = 0,
-    falling at v0 mm/ms under *LOAD_BODY_Z = g mm/ms^2 (constant curve)."""
+    """A rigid steel cube (10 mm, 2 x 2 x 2 hexahedra) 1 mm above a *RIGIDWALL_PLANAR at z = 0 (a
+    penalty wall: *CONTROL_CONTACT RWPNAL = -0.1), falling at v0 mm/ms under *LOAD_BODY_Z = g mm/ms^2
+    (constant curve)."""
     d = Deck(title="rigid cube on a rigid wall")
     n, e = brick_mesh(2, 2, 2, 10.0, 10.0, 10.0)
     n = n + np.array([-5.0, -5.0, 1.0])
@@ -70,6 +71,7 @@ def cube_on_wall(v0: float = 2.0, g: float = 0.05, t_end: float = 2.0, dt_out: f
     d.add(
         "RIGIDWALL_PLANAR_ID", rwid=3, title="GROUND", nsid=0, xt=0.0, yt=0.0, zt=0.0, xh=0.0, yh=0.0, zh=1.0
     )
+    d.add("CONTROL_CONTACT", rwpnal=-0.1)  # a penalty wall on every node, rigid ones too (as the kernel's)
     d.add("CONTROL_TERMINATION", endtim=t_end)
     d.add_history_node(1, "CORNER")
     for db in ("NODOUT", "GLSTAT", "MATSUM"):

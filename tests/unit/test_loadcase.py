@@ -118,6 +118,11 @@ def test_case_deck_is_plain_keyword_text_with_the_protocol_setup(suv50):
         assert (r["fs"], r["fd"], r["vdc"], r["soft"], r["depth"]) == (0.3, 0.3, 20.0, 2, 13)
     wall = next(r for r in deck.setup if r.keyword.startswith("RIGIDWALL_PLANAR"))
     assert wall["fric"] == 0.3 and wall["zh"] - wall["zt"] > 0
+    # The ground is a penalty wall on every node in LS-DYNA too (RWPNAL < 0), the rigid feet included:
+    # LS-DYNA's default RWPNAL = 0 is a constraint wall that ignores rigid-body nodes (issue 21).
+    (cc,) = [r for r in deck.setup if r.keyword == "CONTROL_CONTACT"]
+    assert cc["rwpnal"] == -0.1 and cc["slsfac"] == 0.1
+    assert "drops *CONTROL_SOLID PSFAIL" in text  # OpenRadioss's reader, noted beside the cards
     ts = next(r for r in deck.setup if r.keyword == "CONTROL_TIMESTEP")
     assert -ts["dt2ms"] * ts["tssfac"] == pytest.approx(0.005)
     # One *CONTROL_SOLID for the model (pedestrian and vehicle decks carry none): PSFAIL on the union of

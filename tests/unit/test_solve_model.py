@@ -100,7 +100,7 @@ def test_gv_deck_foam_and_rigid_skeleton_compile_to_table_b6():
             key = next(p.material for p in mesh.parts if p.pid == pid - PART_ID0)
             ref = foams[key]
             np.testing.assert_allclose(m.stress(ref.curve[:, 0]), ref.curve[:, 1], rtol=1e-12)
-            assert m.AB == pytest.approx(ref.energy_absorption, abs=1e-12)
+            assert m.dissipated_fraction == pytest.approx(ref.energy_absorption, abs=1e-12)
             assert m.rho == ref.rho
             seen += 1
     assert seen >= 5
@@ -243,3 +243,25 @@ def test_initial_velocity_with_excluded_set():
     v = model.velocity
     np.testing.assert_array_equal(v[:2], [[0.0, 0.0, -3.0]] * 2)
     np.testing.assert_array_equal(v[2:], [[1.0, 0.0, 0.0]] * (len(v) - 2))
+
+
+def test_rigid_wall_reads_rwpnal_as_ls_dyna_defines_it():
+    """*CONTROL_CONTACT RWPNAL: < 0 every node by penalty (the kernel's wall, f_s = |RWPNAL| RWKSF);
+    = 0 LS-DYNA's constraint wall, which ignores rigid-body nodes: refused when the set holds some,
+    naming the fix; > 0 runs with a note that LS-DYNA holds the deformable nodes by constraint."""
+    from pedcert.deck import DeckError
+    from tests.unit.solve_decks import bar_on_plate, cube_on_wall
+
+    d = cube_on_wall()
+    (wall,) = _stage(compile_deck(d)[0], "RigidWallBlock").walls
+    assert wall.sfs == pytest.approx(0.1)
+    d.setup = [r for r in d.setup if r.keyword != "CONTROL_CONTACT"]
+    with pytest.raises(
+        DeckError, match=r"rigid bodies, which LS-DYNA's default constraint wall .*RWPNAL < 0"
+    ):
+        compile_deck(d)
+    d = bar_on_plate()  # the wall on every node: the deformable bar and the rigid plate
+    d.add("RIGIDWALL_PLANAR", nsid=0, zh=1.0, zt=-50.0, xt=0.0)
+    d.add("CONTROL_CONTACT", rwpnal=0.5)
+    _, rep = compile_deck(d)
+    assert any("deformable nodes by its constraint method" in n for n in rep.notes)

@@ -14,7 +14,10 @@ then solves exactly that deck (read, compiled by :func:`pedcert.solve.compile_de
 
   ========================  ===================================================================
   ground                    *RIGIDWALL_PLANAR_ID 9001 at z = 0, normal +z, FRIC from the setup,
-                            on every pedestrian node (*SET_NODE_LIST 9001)
+                            on every pedestrian node (*SET_NODE_LIST 9001); *CONTROL_CONTACT
+                            RWPNAL = -0.1: a penalty wall on every node, the rigid feet included,
+                            in LS-DYNA as in the kernel (LS-DYNA's default RWPNAL = 0 is a
+                            constraint wall that ignores rigid-body nodes)
   gravity                   *LOAD_BODY_Z, constant curve 9001 (g, base acceleration: LS-DYNA's sign)
   vehicle speed             *INITIAL_VELOCITY_GENERATION on the deformable vehicle parts and
                             *INITIAL_VELOCITY_RIGID_BODY on its skeleton
@@ -27,7 +30,8 @@ then solves exactly that deck (read, compiled by :func:`pedcert.solve.compile_de
   step and mass scaling     *CONTROL_TIMESTEP TSSFAC, DT2MS < 0, LCTM (constant curve 9002)
   deleted solids            *CONTROL_SOLID PSFAIL = part set 9004: the vehicle's foam (GV_FOAM) and
                             the parts of the pedestrian deck's own PSFAIL set (a model has one
-                            *CONTROL_SOLID; the pedestrian's other fields are kept)
+                            *CONTROL_SOLID; the pedestrian's other fields are kept). OpenRadioss's
+                            LS-DYNA reader drops PSFAIL without a warning (the master says so)
   end and outputs           *CONTROL_TERMINATION, *DATABASE_NODOUT/RCFORC/GLSTAT/MATSUM at 0.1 ms
   ========================  ===================================================================
 
@@ -48,6 +52,7 @@ import numpy as np
 
 from pedcert.deck import Deck
 from pedcert.deck.writer import deck_text
+from pedcert.fe.contact import DEFAULT_SCALE as GROUND_PENALTY_SCALE
 from pedcert.loadcase.pedestrian_input import PedestrianInput
 from pedcert.loadcases import LoadCase
 from pedcert.vehicles import export as VEH
@@ -241,6 +246,10 @@ def master_deck_text(
         zh=float(g["z_mm"]) + 1.0,
         fric=float(g["friction"]),
     )
+    # RWPNAL < 0: LS-DYNA holds every node of the wall's set by penalty, the rigid feet too, as the
+    # kernel's wall does (its default RWPNAL = 0 is a constraint wall that ignores rigid-body nodes,
+    # and the rigid feet are the pedestrian's only nodes on the ground); |RWPNAL| = the kernel's scale.
+    d.add("CONTROL_CONTACT", rwpnal=-GROUND_PENALTY_SCALE)
     d.add("LOAD_BODY_Z", lcid=GRAVITY_CURVE, sf=1.0)
     d.add("CONTROL_TERMINATION", endtim=t_end)
     tssfac = float(settings["tssfac"])
@@ -256,6 +265,8 @@ def master_deck_text(
     vinc = ["*INCLUDE", vfile]
     include = [
         head,
+        "$ OpenRadioss's LS-DYNA reader drops *CONTROL_SOLID PSFAIL without a word: there an inverted",
+        "$ foam or flesh solid stops the run instead of being deleted",
         "$ generic vehicle (thesis appendix B) at the run's mesh and element options",
         *vinc,
         f"$ pedestrian placement: dx {placement.dx} mm, dy {placement.dy} mm "

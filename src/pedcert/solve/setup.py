@@ -24,8 +24,11 @@ Mappings (pedcert choices, stated so a reader of the deck knows what ran):
   change the kernel's own search.
 * *LOAD_BODY_Z with a = sf * curve: LS-DYNA's base acceleration, so the body force points along -z
   (gravity is written +9.81e-3 mm/ms^2); the kernel takes constant gravity only.
-* *RIGIDWALL_PLANAR: the kernel's wall is a penalty wall, f_s = RWPNAL * RWKSF if RWPNAL > 0,
-  else 0.1 * RWKSF (LS-DYNA's RWPNAL = 0 is a constraint method; a note says so). FRIC = FS = FD.
+* *RIGIDWALL_PLANAR: the kernel's wall is a penalty wall on every node of its set, f_s = |RWPNAL| * RWKSF
+  (*CONTROL_CONTACT). That is LS-DYNA's RWPNAL < 0. RWPNAL > 0 (LS-DYNA: penalty on rigid-body nodes,
+  constraint on the others) runs with a note; RWPNAL = 0 (LS-DYNA's default constraint wall, which does
+  not hold rigid-body nodes) runs as f_s = 0.1 * RWKSF with a note when the set has no rigid-body node
+  and is refused when it has one. FRIC = FS = FD.
 """
 
 from __future__ import annotations
@@ -611,17 +614,37 @@ class _Setup:
             raise err(rec, f"FRIC={fric}: 0 <= FRIC < 1 (Coulomb) is supported")
         rwpnal = float(self.cc.get("rwpnal", 0.0)) if self.cc is not None else 0.0
         ksf = float(rec.get("rwksf", 1.0)) or 1.0
-        if rwpnal > 0:
+        nodes = rows[self.has_mass(rows)]
+        if not nodes.size:
+            raise err(rec, "the wall's node set holds no node with mass")
+        # LS-DYNA *CONTROL_CONTACT RWPNAL: < 0 every node by penalty (scale |RWPNAL|); > 0 rigid-body
+        # nodes by penalty, the others by the constraint method; = 0 (default) the constraint method,
+        # which does not act on nodes of rigid bodies. The kernel's wall is a penalty wall on every node.
+        rigid = int(np.count_nonzero(self.c.node_body[nodes] >= 0))
+        if rwpnal < 0:
+            sfs = -rwpnal * ksf
+        elif rwpnal > 0:
             sfs = rwpnal * ksf
+            if rigid < nodes.size:
+                self.c.report.note(
+                    f"*RIGIDWALL_PLANAR with RWPNAL={rwpnal:g} > 0: LS-DYNA holds the {nodes.size - rigid} "
+                    "deformable nodes by its constraint method, the kernel by its penalty (f_s = RWPNAL * "
+                    "RWKSF); RWPNAL < 0 means a penalty on every node in both"
+                )
+        elif rigid:
+            raise err(
+                rec,
+                f"{rigid} of the wall's nodes belong to rigid bodies, which LS-DYNA's default constraint "
+                "wall (*CONTROL_CONTACT RWPNAL = 0) does not hold, while the kernel's penalty wall would: "
+                "give *CONTROL_CONTACT RWPNAL < 0 (every node by penalty, f_s = |RWPNAL| * RWKSF; "
+                f"{-DEFAULT_SCALE:g} is the kernel's usual scale)",
+            )
         else:
             sfs = DEFAULT_SCALE * ksf
             self.c.report.note(
                 "*RIGIDWALL_PLANAR with RWPNAL=0 (LS-DYNA's constraint wall) runs as the kernel's "
                 "penalty wall with f_s = 0.1 * RWKSF"
             )
-        nodes = rows[self.has_mass(rows)]
-        if not nodes.size:
-            raise err(rec, "the wall's node set holds no node with mass")
         return RigidWall(
             f"RW{number}", tuple(tail.tolist()), tuple(nrm.tolist()), nodes, fs=fric, fd=fric, sfs=sfs
         )
