@@ -88,7 +88,10 @@ def test_fuzz_reader(tmp_path, fmt):
             continue
         ok += 1
         inspect_deck(d)
-        out = write_deck(d, tmp_path / f"w{n}.k")
-        assert_decks_equal(d, read_deck(out))
+        # Written in the standard columns, a value that does not fit its field is rounded to it (issue 21);
+        # the written deck then reads back and rewrites itself unchanged.
+        once = read_deck(write_deck(d, tmp_path / f"w{n}.k"))
+        assert_decks_equal(once, read_deck(write_deck(once, tmp_path / f"v{n}.k")))
+        assert (tmp_path / f"w{n}.k").read_bytes() == (tmp_path / f"v{n}.k").read_bytes()
     assert time.perf_counter() - t0 < 30
     assert ok > 5 and err > 50, (ok, err)

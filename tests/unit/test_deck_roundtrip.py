@@ -1,11 +1,13 @@
-"""write -> read reproduces the model bit for bit, including values that need long/free lines."""
+"""write -> read reproduces the model bit for bit: the builder API rounds each real to what its field holds
+(issue 21: standard columns by default, long format as an option), so the file holds the Deck's numbers."""
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from pedcert.deck import Deck, read_deck, write_deck
-from pedcert.deck.writer import _real
+from pedcert.deck.writer import _real, portable
 from tests.unit.deck_samples import assert_decks_equal, render
 
 
@@ -20,12 +22,14 @@ def test_sample_round_trip(tmp_path):
     assert (tmp_path / "out.k").read_text() == (tmp_path / "out2.k").read_text()
 
 
-def test_builder_round_trip_bitwise(tmp_path):
-    """Random doubles of every magnitude survive: repr is the shortest exact decimal."""
+@pytest.mark.parametrize("long", [False, True])
+def test_builder_round_trip_bitwise(tmp_path, long):
+    """Random doubles of every magnitude: the Deck holds them rounded to their field (16 columns of *NODE,
+    20 in long format), and the file reads back those numbers bit for bit."""
     rng = np.random.default_rng(12345)
     n = 500
     xyz = rng.normal(size=(n, 3)) * 10.0 ** rng.integers(-12, 12, size=(n, 3))
-    d = Deck(title="builder")
+    d = Deck(title="builder", long_format=long)
     d.add_nodes(np.arange(1, n + 1) * 7, xyz)
     quads = np.arange(1, 401).reshape(100, 4) * 7
     d.add_shells(np.arange(1, 101), 1, quads)
@@ -48,10 +52,13 @@ def test_builder_round_trip_bitwise(tmp_path):
     d.add("CONTROL_TERMINATION", endtim=123.456789012345678)
     write_deck(d, tmp_path / "b.k")
     text = (tmp_path / "b.k").read_text()
-    assert "*NODE +" in text  # 17-digit coordinates do not fit 16 columns
+    assert ("*NODE +" in text) == long and ("," in text.split("*NODE")[1]) is False
     b = read_deck(tmp_path / "b.k")
     assert_decks_equal(d, b)
-    assert np.array_equal(b.node_xyz.view(np.int64), xyz.view(np.int64))
+    held = portable(xyz, 20 if long else 16)
+    assert np.array_equal(b.node_xyz.view(np.int64), held.view(np.int64))
+    # 16 columns hold at least 10 significant digits at any magnitude ("-1.367792702e-10"), 20 at least 14
+    np.testing.assert_allclose(b.node_xyz, xyz, rtol=1e-13 if long else 1e-9)
     assert b.materials[2].title == "rigid steel" and b.joints[0].title == "neck"
 
 

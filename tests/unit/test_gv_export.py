@@ -22,8 +22,12 @@ def rds_deck(tmp_path_factory):
 
 
 def test_mesh_round_trip(rds_deck, tmp_path):
+    from pedcert.deck.writer import portable
+
     deck, mesh = rds_deck
-    np.testing.assert_array_equal(deck.node_xyz, mesh.nodes)
+    # the 16-wide *NODE fields: the coordinates rounded to what they hold (~14 digits), bit for bit
+    np.testing.assert_array_equal(deck.node_xyz, portable(mesh.nodes, 16))
+    np.testing.assert_allclose(deck.node_xyz, mesh.nodes, rtol=1e-13, atol=1e-12)
     np.testing.assert_array_equal(deck.node_rows(deck.shell_nodes.ravel()).reshape(-1, 4), mesh.shells)
     keep = ~sliver_columns(mesh, ex.RUN_DEFAULTS["sliver_ratio"])
     np.testing.assert_array_equal(deck.node_rows(deck.solid_nodes.ravel()).reshape(-1, 8), mesh.hexes[keep])
@@ -96,4 +100,7 @@ def test_deck_mass_equals_table_b1(rds_deck):
             total += rho * deck.sections[part.secid]["t1"] * area[deck.shell_pid == pid].sum()
         else:
             total += rho * vol[deck.solid_pid == pid].sum()
+    # the skeleton's RO holds 6 digits (10-wide field); the grams it cannot hold are an *ELEMENT_MASS
+    assert len(deck.mass_id) == 1 and 0.0 < deck.mass_mass[0] < 1e-5 * total
+    total += deck.mass_mass.sum()
     assert total == pytest.approx(load_b1()["RDS"].m, rel=1e-9)

@@ -55,6 +55,7 @@ def _setup_text(model, pedestrian_file) -> str:
     d.add("CONTROL_TIMESTEP", lctm=91)
     d.add("LOAD_BODY_Z", lcid=90, sf=1.0)
     d.add("RIGIDWALL_PLANAR", nsid=90, xt=0.0, yt=0.0, zt=0.0, xh=0.0, yh=0.0, zh=1.0, fric=mu)
+    d.add("CONTROL_CONTACT", rwpnal=-DEFAULT_SCALE)  # a penalty wall on every node, rigid ones too
     d.add("DATABASE_NODOUT", dt=DT_OUT)
     text = deck_text(d)
     first, rest = text.split("\n", 1)

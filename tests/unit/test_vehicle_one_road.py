@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from pedcert.deck import DeckError, read_deck
-from pedcert.deck.writer import deck_text, write_deck
+from pedcert.deck.writer import deck_text, portable, write_deck
 from pedcert.fe.contact import DEFAULT_SCALE, ContactBlock
 from pedcert.fe.materials import Foam, MaterialTable
 from pedcert.fe.model import Control, FEModel
@@ -61,8 +61,9 @@ def _master_text(mesh, vehicle_path) -> str:
     d = Deck(title="vehicle into a rigid wall")
     d.add_node_set(9001, ex.node_ids(len(mesh.nodes))[_wall_rows(mesh)], title="GV outer nodes")
     d.add_curve(9002, [0.0, 1000.0], [DT_MAX, DT_MAX], title="maximum time step")
-    xw = float(mesh.nodes[:, 0].max()) + WALL_GAP
+    xw = portable(float(mesh.nodes[:, 0].max()) + WALL_GAP, 10)  # as the 10-wide XT field holds it
     d.add("RIGIDWALL_PLANAR", nsid=9001, xt=xw, yt=0.0, zt=0.0, xh=xw - 1.0, yh=0.0, zh=0.0, fric=0.0)
+    d.add("CONTROL_CONTACT", rwpnal=-DEFAULT_SCALE)  # a penalty wall on every node, rigid ones too
     d.add("CONTROL_TERMINATION", endtim=T_END)
     d.add("CONTROL_TIMESTEP", lctm=9002)
     d.add("DATABASE_GLSTAT", dt=0.1)
@@ -74,7 +75,7 @@ def _direct(mesh) -> FEModel:
     """The same run from the vehicle's kernel blocks (the load-case road, no deck file)."""
     table = MaterialTable()
     vb = vehicle_blocks(mesh, SPEED, table, **OPTIONS)
-    xw = float(mesh.nodes[:, 0].max()) + WALL_GAP
+    xw = portable(float(mesh.nodes[:, 0].max()) + WALL_GAP, 10)  # as the 10-wide XT field holds it
     wall = RigidWall("RW1", (xw, 0.0, 0.0), (-1.0, 0.0, 0.0), _wall_rows(mesh), sfs=DEFAULT_SCALE)
     return FEModel(
         nodes=vb.nodes,

@@ -116,6 +116,10 @@ def _i64(a, shape=None) -> np.ndarray:
 @dataclass
 class Deck:
     title: str = ""
+    # Written in long format (20-wide fields) instead of the standard columns; the builder API rounds
+    # each real to what its field holds in that format (pedcert.deck.writer.portable), so the Deck and
+    # its written file carry the same numbers.
+    long_format: bool = False
     node_id: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     node_xyz: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     node_tc: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
@@ -203,9 +207,22 @@ class Deck:
         return {s.title.strip(): s for s in self.psets.values() if s.title.strip()}
 
     # ----------------------------------------------------------------- builder API
+    def _fit(self, v, width: int):
+        """``v`` rounded to what a field of standard ``width`` holds in this deck's format."""
+        from pedcert.deck.writer import LONG, portable
+
+        return portable(v, LONG if self.long_format else width)
+
+    def _fit_fields(self, cards, vals: dict) -> None:
+        for c in cards:
+            for f in c.fields:
+                v = vals.get(f.name)
+                if f.type == "f" and isinstance(v, int | float | np.number) and not isinstance(v, bool):
+                    vals[f.name] = self._fit(v, f.width)
+
     def add_nodes(self, ids, xyz, tc=None, rc=None) -> None:
         ids = _i64(ids).ravel()
-        xyz = np.asarray(xyz, dtype=np.float64).reshape(-1, 3)
+        xyz = self._fit(np.asarray(xyz, dtype=np.float64).reshape(-1, 3), 16)
         n = len(ids)
         self.node_id = np.concatenate([self.node_id, ids])
         self.node_xyz = np.concatenate([self.node_xyz, xyz])
@@ -224,7 +241,11 @@ class Deck:
         self.shell_id = np.concatenate([self.shell_id, ids])
         self.shell_pid = np.concatenate([self.shell_pid, np.broadcast_to(_i64(pid), (n,))])
         self.shell_nodes = np.concatenate([self.shell_nodes, nodes])
-        th = np.full((n, 4), np.nan) if thickness is None else np.asarray(thickness, float).reshape(n, 4)
+        th = (
+            np.full((n, 4), np.nan)
+            if thickness is None
+            else self._fit(np.asarray(thickness, float).reshape(n, 4), 16)
+        )
         self.shell_thickness = np.concatenate([self.shell_thickness, th])
 
     def add_solids(self, ids, pid, nodes) -> None:
@@ -253,10 +274,10 @@ class Deck:
         self.discrete_pid = np.concatenate([self.discrete_pid, np.broadcast_to(_i64(pid), (n,))])
         self.discrete_nodes = np.concatenate([self.discrete_nodes, _i64(nodes, (n, 2))])
         self.discrete_vid = np.concatenate([self.discrete_vid, np.broadcast_to(_i64(vid), (n,))])
-        self.discrete_s = np.concatenate([self.discrete_s, np.broadcast_to(np.float64(s), (n,))])
+        self.discrete_s = np.concatenate([self.discrete_s, np.broadcast_to(self._fit(s, 16), (n,))])
         self.discrete_pf = np.concatenate([self.discrete_pf, np.broadcast_to(_i64(pf), (n,))])
         self.discrete_offset = np.concatenate(
-            [self.discrete_offset, np.broadcast_to(np.float64(offset), (n,))]
+            [self.discrete_offset, np.broadcast_to(self._fit(offset, 16), (n,))]
         )
 
     def add_masses(self, ids, nid, mass, pid=0) -> None:
@@ -265,7 +286,7 @@ class Deck:
         self.mass_id = np.concatenate([self.mass_id, ids])
         self.mass_nid = np.concatenate([self.mass_nid, np.broadcast_to(_i64(nid), (n,))])
         self.mass_mass = np.concatenate(
-            [self.mass_mass, np.broadcast_to(np.float64(mass), (n,)).astype(float)]
+            [self.mass_mass, np.broadcast_to(self._fit(mass, 16), (n,)).astype(float)]
         )
         self.mass_pid = np.concatenate([self.mass_pid, np.broadcast_to(_i64(pid), (n,))])
 
@@ -273,13 +294,18 @@ class Deck:
         self, pid: int, title: str, secid: int, mid: int, hgid: int = 0, inertia: dict | None = None, **kw
     ) -> Part:
         if inertia is not None:
+            from pedcert.deck.reader import PART_INERTIA_CARDS
+
             inertia = {**_defaults("PART_INERTIA_CARDS"), **inertia}
+            self._fit_fields(PART_INERTIA_CARDS, inertia)
         p = Part(int(pid), title, int(secid), int(mid), hgid=int(hgid), inertia=inertia, **kw)
         self.parts[p.pid] = p
         return p
 
     def add_curve(self, lcid: int, x, y, title: str = "", **kw) -> Curve:
-        c = Curve(int(lcid), np.asarray(x, float).copy(), np.asarray(y, float).copy(), title=title, **kw)
+        kw = {k: self._fit(v, 10) if k in ("sfa", "sfo", "offa", "offo") else v for k, v in kw.items()}
+        a, o = self._fit(np.asarray(x, float), 20), self._fit(np.asarray(y, float), 20)
+        c = Curve(int(lcid), np.atleast_1d(a).copy(), np.atleast_1d(o).copy(), title=title, **kw)
         self.curves[c.lcid] = c
         return c
 
@@ -288,7 +314,14 @@ class Deck:
             int(sid),
             _i64(ids),
             title,
-            {"da1": 0.0, "da2": 0.0, "da3": 0.0, "da4": 0.0, "solver": "MECH", **(values or {})},
+            {
+                "da1": 0.0,
+                "da2": 0.0,
+                "da3": 0.0,
+                "da4": 0.0,
+                "solver": "MECH",
+                **{k: self._fit(v, 10) if k.startswith("da") else v for k, v in (values or {}).items()},
+            },
         )
         getattr(self, store)[s.sid] = s
         return s
@@ -328,6 +361,11 @@ class Deck:
         if unknown:
             raise KeyError(f"*{keyword} has no field(s) {sorted(unknown)}")
         vals.update(values)
+        self._fit_fields([c for c in resolved(base, options) if not c.title], vals)
+        if rows:
+            rows = [dict(r) for r in rows]
+            for r in rows:
+                self._fit_fields([spec.rows], r)
         if title and "heading" in vals:
             vals["heading"] = title
         full = base + "".join(f"_{o}" for o in sorted(options))

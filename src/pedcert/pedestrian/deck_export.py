@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pedcert.deck.writer import portable
 from pedcert.pedestrian.model import PedestrianModel
 
 NODE_BASE = 10000  # bone shell nodes / shells of part p: p * NODE_BASE + 1 ...
@@ -116,12 +117,12 @@ def deck_mass_properties(seg) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass kg, CoG mm, symmetric inertia kg*mm^2 from the upper triangle) of the segment's rigid part as
     *PART_INERTIA holds them."""
     mass, cog, inertia = seg.rigid_properties()
-    i = _sig(inertia, 6)
+    i = portable(_sig(inertia, 6), 10)  # the 10-wide *PART_INERTIA fields (round-off products of inertia)
     ixx, ixy, ixz, iyy, iyz, izz = (
         float(i[a, b]) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
     )
     tensor = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    return float(_sig(mass, 6)), deck_point(cog), tensor
+    return portable(_sig(mass, 6), 10), portable(deck_point(cog), 10), tensor
 
 
 def deck_foam_curve(tissue) -> tuple[np.ndarray, np.ndarray]:
@@ -137,7 +138,8 @@ def deck_foam(seg, tissue):
 
     x, y = deck_foam_curve(tissue)
     ab = 1.0 - float(tissue.hu)
-    return Foam.from_curve(float(seg.flesh_density), x, y, hu=0.0, shape=ab / (1.0 - ab))
+    # RO and SHAPE as the 10-wide *MAT_LOW_DENSITY_FOAM fields hold them
+    return Foam.from_curve(portable(seg.flesh_density, 10), x, y, hu=0.0, shape=portable(ab / (1.0 - ab), 10))
 
 
 def contact_part_id(seg) -> int:
@@ -244,7 +246,7 @@ def pedestrian_deck(model: PedestrianModel):
             title=f"flesh {seg.surface}",
             mid=fid,
             ro=foam.rho,
-            e=float(_sig(foam.slope[0], 7)),
+            e=portable(_sig(foam.slope[0], 7), 10),
             lcid=FLESH_CURVE_BASE + pid,
             hu=foam.hu,
             shape=foam.shape,

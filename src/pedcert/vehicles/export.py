@@ -43,7 +43,9 @@ Run option -> keyword (what the kernel does with it, ``pedcert.solve`` honours e
 * rigid layers (compaction, windshield, roof, skeleton): *MAT_RIGID, merged into the skeleton by
   *CONSTRAINED_RIGID_BODIES; the skeleton's material carries CMO = 1, CON1 = 5 (y, z held),
   CON2 = 7 (rotations held): x translation only. Skeleton density: table B-1 mass minus every other
-  element, so the model weighs table B-1 (the foam and shell mass at body nodes goes to the body).
+  element, so the model weighs table B-1 (the foam and shell mass at body nodes goes to the body); RO is
+  written to the 6 digits its 10-wide field holds, rounded down, and the grams left over are one
+  *ELEMENT_MASS at a skeleton node (element id after the solids).
 * ``sliver_ratio``: sliver foam columns (:func:`pedcert.vehicles.mesh_ops.sliver_columns`) are left
   out of *ELEMENT_SOLID; with ``sliver_tie`` (default) their nodes are *SET_NODE_LIST 7501, tied to
   the skeleton with *CONSTRAINED_EXTRA_NODES_SET; ``sliver_tie=False`` leaves those nodes free. The
@@ -74,7 +76,7 @@ import numpy as np
 from pedcert.deck import Deck
 from pedcert.deck import write_deck as _write
 from pedcert.vehicles.materials import FoamMaterial, PlasticMaterial, RigidMaterial, vehicle_materials
-from pedcert.vehicles.mesh import VehicleMesh, build_mesh, resolve_wall_rows
+from pedcert.vehicles.mesh import VehicleMesh, build_mesh, resolve_wall_rows, shell_areas
 from pedcert.vehicles.mesh_ops import collapse_foam_layers, sliver_columns
 from pedcert.vehicles.tables import REGIONS, load_b6
 
@@ -117,6 +119,19 @@ RUN_DEFAULTS = {
     "end_stop_strain": None,
     "end_stop_vdc": 20.0,
 }
+
+
+def _rho_fitting_below(rho: float) -> float:
+    """The largest density <= ``rho`` whose text fits the 10-wide RO field of *MAT_RIGID."""
+    from pedcert.deck.writer import portable
+
+    r = portable(rho, 10)
+    step = abs(r - rho) or 0.0
+    k = 1
+    while r > rho:
+        r = portable(rho - k * step, 10)
+        k += 1
+    return r
 
 
 def b6_unloading_shape(ab: float) -> float:
@@ -256,7 +271,16 @@ def vehicle_deck(
             con = (
                 {"cmo": VEHICLE_CMO, "con1": VEHICLE_CON1, "con2": VEHICLE_CON2} if key == "skeleton" else {}
             )
-            deck.add("MAT_RIGID_TITLE", title=key, mid=mid, ro=mat.rho, e=mat.E, pr=mat.nu, **con)
+            rho = _rho_fitting_below(mat.rho) if key == "skeleton" else mat.rho
+            deck.add("MAT_RIGID_TITLE", title=key, mid=mid, ro=rho, e=mat.E, pr=mat.nu, **con)
+            if key == "skeleton" and rho < mat.rho:
+                # The 10-wide RO field holds 6 digits; the rest of table B-1's mass (grams) is an
+                # *ELEMENT_MASS at a skeleton node (16-wide), so the deck still weighs table B-1.
+                k = kept.part_index("skeleton")
+                area = shell_areas(kept.nodes, kept.shells)[kept.shell_part == k].sum()
+                node = int(kept.shells[np.flatnonzero(kept.shell_part == k)[0], 0])
+                residual = (mat.rho - rho) * area * kept.parts[k].thickness
+                deck.add_masses([ELEM_ID0 + 1 + ns + len(hx)], NODE_ID0 + 1 + node, residual)
     if mesh.parts[mesh.part_index("skeleton")].material != "skeleton":
         raise ValueError(f"{mesh.shape}: the skeleton part must carry the skeleton material")
     # One rigid body: every rigid part merged into the skeleton (the lead part: its constraints count).

@@ -138,7 +138,7 @@ def vehicle_blocks(
     shell_rigid = np.isin(np.asarray(sb.elem_part), list(rigid_rows))
     total = float(load_b1()[mesh.shape].m)
     return VehicleBlocks(
-        nodes=np.asarray(mesh.nodes, float),
+        nodes=np.asarray(model.nodes, float),  # as the deck holds them (16-wide *NODE fields)
         velocity=velocity,
         shells=shells,
         hexas=hexas,
