@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-TITLED = ("PART", "PART_INERTIA", "TITLE")
+TITLED = ("PART", "PART_INERTIA", "TITLE", "INCLUDE", "INCLUDE_TRANSFORM")  # first line: a title or a file
 
 
 def blocks(text: str) -> list[tuple[str, list[str]]]:

@@ -57,11 +57,10 @@ def test_fixed_real_rounds_to_the_field_and_is_stable():
 
 
 def test_vehicle_deck_reads_alike_in_both_parsers(tmp_path):
-    from pathlib import Path
-
     from pedcert.vehicles.export import write_deck as write_vehicle
 
-    d = _compare(Path(write_vehicle("FCR", tmp_path / "fcr.k", 60.0)))
+    write_vehicle("FCR", tmp_path / "fcr.k", 60.0)
+    d = _compare(tmp_path / "fcr.k")
     assert len(d.curves) == 5 and len(d.node_id) > 1000
 
 

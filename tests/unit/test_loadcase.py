@@ -123,6 +123,11 @@ def test_case_deck_is_plain_keyword_text_with_the_protocol_setup(suv50):
     (cc,) = [r for r in deck.setup if r.keyword == "CONTROL_CONTACT"]
     assert cc["rwpnal"] == -0.1 and cc["slsfac"] == 0.1
     assert "drops *CONTROL_SOLID PSFAIL" in text  # OpenRadioss's reader, noted beside the cards
+    # portable: standard fixed columns, no long format, no comma line (issue 21)
+    from tests.unit.fixed_columns import portability_problems
+
+    for f in (cd.master, cd.vehicle, cd.pedestrian):
+        assert portability_problems(f.read_text(encoding="latin-1")) == [], f.name
     ts = next(r for r in deck.setup if r.keyword == "CONTROL_TIMESTEP")
     assert -ts["dt2ms"] * ts["tssfac"] == pytest.approx(0.005)
     # One *CONTROL_SOLID for the model (pedestrian and vehicle decks carry none): PSFAIL on the union of
