@@ -22,8 +22,12 @@ def rds_deck(tmp_path_factory):
 
 
 def test_mesh_round_trip(rds_deck, tmp_path):
+    from pedcert.deck.writer import portable
+
     deck, mesh = rds_deck
-    np.testing.assert_array_equal(deck.node_xyz, mesh.nodes)
+    # the 16-wide *NODE fields: the coordinates rounded to what they hold (~14 digits), bit for bit
+    np.testing.assert_array_equal(deck.node_xyz, portable(mesh.nodes, 16))
+    np.testing.assert_allclose(deck.node_xyz, mesh.nodes, rtol=1e-13, atol=1e-12)
     np.testing.assert_array_equal(deck.node_rows(deck.shell_nodes.ravel()).reshape(-1, 4), mesh.shells)
     keep = ~sliver_columns(mesh, ex.RUN_DEFAULTS["sliver_ratio"])
     np.testing.assert_array_equal(deck.node_rows(deck.solid_nodes.ravel()).reshape(-1, 8), mesh.hexes[keep])
@@ -69,7 +73,10 @@ def test_materials_and_rigid_body(rds_deck):
     bumper = next(r for r in foam if r.title.strip() == "foam_bumper")
     curve = deck.curves[bumper["lcid"]]
     assert curve.x[1] == b6["bumper"].E1 and curve.y[1] == pytest.approx(b6["bumper"].T1 * b6["bumper"].E1)
-    assert bumper["hu"] == pytest.approx(1 - b6["bumper"].AB)
+    # LS-DYNA's unloading factor 1 - (1 - HU)(1 - (W/Wmax)^SHAPE) with HU = 0, SHAPE = AB / (1 - AB):
+    # a full unload dissipates (1 - HU) SHAPE / (SHAPE + 1) = AB (issue 21; before: HU = 1 - AB).
+    assert bumper["hu"] == 0.0
+    assert bumper["shape"] / (bumper["shape"] + 1.0) == pytest.approx(b6["bumper"].AB, rel=1e-12)
     skel = ex.skeleton_pid(mesh)
     merged = {r["pidc"] for r in deck.rigid_merges if r["pidl"] == skel}
     assert merged == {ex.part_id(mesh, i) for i in mesh.rigid_bodies["vehicle"]} - {skel}
@@ -93,4 +100,7 @@ def test_deck_mass_equals_table_b1(rds_deck):
             total += rho * deck.sections[part.secid]["t1"] * area[deck.shell_pid == pid].sum()
         else:
             total += rho * vol[deck.solid_pid == pid].sum()
+    # the skeleton's RO holds 6 digits (10-wide field); the grams it cannot hold are an *ELEMENT_MASS
+    assert len(deck.mass_id) == 1 and 0.0 < deck.mass_mass[0] < 1e-5 * total
+    total += deck.mass_mass.sum()
     assert total == pytest.approx(load_b1()["RDS"].m, rel=1e-9)

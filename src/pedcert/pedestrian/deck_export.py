@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pedcert.deck.writer import portable
 from pedcert.pedestrian.model import PedestrianModel
 
 NODE_BASE = 10000  # bone shell nodes / shells of part p: p * NODE_BASE + 1 ...
@@ -125,12 +126,12 @@ def deck_mass_properties(seg) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass kg, CoG mm, symmetric inertia kg*mm^2 from the upper triangle) of the segment's rigid part as
     *PART_INERTIA holds them."""
     mass, cog, inertia = seg.rigid_properties()
-    i = _sig(inertia, 6)
+    i = portable(_sig(inertia, 6), 10)  # the 10-wide *PART_INERTIA fields (round-off products of inertia)
     ixx, ixy, ixz, iyy, iyz, izz = (
         float(i[a, b]) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
     )
     tensor = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    return float(_sig(mass, 6)), deck_point(cog), tensor
+    return portable(_sig(mass, 6), 10), portable(deck_point(cog), 10), tensor
 
 
 def deck_foam_curve(tissue) -> tuple[np.ndarray, np.ndarray]:
@@ -140,20 +141,14 @@ def deck_foam_curve(tissue) -> tuple[np.ndarray, np.ndarray]:
 
 def deck_foam(seg, tissue):
     """The kernel Foam the compiler makes of the deck's *MAT_LOW_DENSITY_FOAM (pedcert.solve.compile
-    material(): three slopes of the 4-point curve, E1 E2 its inner strains, AB = 1 - HU)."""
+    low_density_foam(): the 4-point curve's three slopes; HU = 0, SHAPE = AB / (1 - AB) with the soft
+    tissue's AB = 1 - hu, so that a full unload dissipates AB as LS-DYNA reads the card)."""
     from pedcert.fe.materials import Foam
 
     x, y = deck_foam_curve(tissue)
-    t = np.diff(y) / np.diff(x)
-    return Foam(
-        rho=float(seg.flesh_density),
-        T1=float(t[0]),
-        T2=float(t[1]),
-        T3=float(t[2]),
-        E1=float(x[1]),
-        E2=float(x[2]),
-        AB=1.0 - float(tissue.hu),
-    )
+    ab = 1.0 - float(tissue.hu)
+    # RO and SHAPE as the 10-wide *MAT_LOW_DENSITY_FOAM fields hold them
+    return Foam.from_curve(portable(seg.flesh_density, 10), x, y, hu=0.0, shape=portable(ab / (1.0 - ab), 10))
 
 
 def contact_part_id(seg) -> int:
@@ -261,10 +256,10 @@ def pedestrian_deck(model: PedestrianModel):
             title=f"flesh {seg.surface}",
             mid=fid,
             ro=foam.rho,
-            e=float(_sig(foam.T1, 7)),
+            e=portable(_sig(foam.slope[0], 7), 10),
             lcid=FLESH_CURVE_BASE + pid,
-            hu=float(tissue.hu),
-            shape=1.0,
+            hu=foam.hu,
+            shape=foam.shape,
         )
         d.add_part(fid, f"{seg.name} flesh", secid=2, mid=fid, hgid=FLESH_HOURGLASS_ID)
         sid = SKIN_PART_BASE + pid
