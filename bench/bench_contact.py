@@ -19,8 +19,8 @@ import numpy as np
 
 from pedcert.fe.contact import ContactBlock, Interface, Surface
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import kernel_build_info, run_model
-from pedcert.verification_contact import G, plane_grid
+from pedcert.fe.simulate import kernel_build_info, run_model
+from pedcert.verification.contact import G, plane_grid
 
 
 def model(n_seg: int, steps: int, threads: int, contact: bool) -> FEModel:

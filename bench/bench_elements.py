@@ -25,7 +25,7 @@ from pedcert.fe.materials import Elastic, Foam, MaterialTable, Part, Plastic, Ri
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody
 from pedcert.fe.shells import ShellBlock, plate_mesh
-from pedcert.simulate import inspect_model, kernel_build_info, run_model
+from pedcert.fe.simulate import inspect_model, kernel_build_info, run_model
 
 STEEL = Elastic(rho=7.85e-6, E=210.0, nu=0.3)
 PLASTIC = Plastic(rho=7.85e-6, E=210.0, nu=0.3, curve=((0.0, 0.2), (0.1, 0.3)))

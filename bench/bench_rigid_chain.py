@@ -1,7 +1,7 @@
 """Cost per cycle of a 15-body, 14-joint articulated chain (issue 3 benchmark).
 
 The pedestrian's articulated skeleton is about this size; the figure tells its share of a
-load case's run time. Runs the chain of pedcert.verification (15 rods of 0.5-30 kg, one node
+load case's run time. Runs the chain of pedcert.verification.cases (15 rods of 0.5-30 kg, one node
 each, no output channels) with its 14 body-body spherical joints, falling freely under
 gravity (the ground joint removed), then with generalized stiffness, damping and stops on
 all three axes of every joint, and prints ns per cycle.
@@ -20,8 +20,8 @@ import time
 
 import numpy as np
 
-from pedcert.simulate import run_model
-from pedcert.verification_rigid import hanging_chain_model
+from pedcert.fe.simulate import run_model
+from pedcert.verification.rigid import hanging_chain_model
 
 
 def one(steps: int, generalized: bool) -> float:

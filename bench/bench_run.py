@@ -37,10 +37,10 @@ def split(case: str, t_end: float) -> dict[str, float]:
     import dataclasses
 
     from pedcert.fe.contact import ContactBlock
+    from pedcert.fe.simulate import run_model
     from pedcert.loadcase.assemble import assemble_case, prepare_decks
+    from pedcert.loadcase.cases import select_cases
     from pedcert.loadcase.runner import DEFAULT_SETTINGS
-    from pedcert.loadcases import select_cases
-    from pedcert.simulate import run_model
 
     s = {**DEFAULT_SETTINGS, "t_end": t_end}
     c = select_cases(case)[0]
@@ -79,10 +79,10 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
 
-    from pedcert.campaign import CaseJob, run_cases
     from pedcert.loadcase.assemble import prepare_decks
+    from pedcert.loadcase.campaign import CaseJob, run_cases
+    from pedcert.loadcase.cases import all_cases
     from pedcert.loadcase.runner import DEFAULT_SETTINGS, run_case
-    from pedcert.loadcases import all_cases
 
     print(machine())
     with tempfile.TemporaryDirectory() as d:

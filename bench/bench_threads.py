@@ -20,10 +20,10 @@ import numpy as np
 
 
 def main() -> None:
+    from pedcert.fe.simulate import run_model
     from pedcert.loadcase.assemble import assemble_case, prepare_decks
+    from pedcert.loadcase.cases import select_cases
     from pedcert.loadcase.runner import DEFAULT_SETTINGS
-    from pedcert.loadcases import select_cases
-    from pedcert.simulate import run_model
 
     ap = argparse.ArgumentParser()
     ap.add_argument("--case", default="FCR40")
@@ -45,7 +45,8 @@ def main() -> None:
         np.array_equal(h1.channels[k], h2.channels[k]) for k in h1.channels
     )
     print(
-        f"{args.case} to {args.t_end:g} ms, {h1.steps} steps: 1 thread {w1:.1f} s ({w1 / h1.steps * 1e3:.2f} ms/step), "
+        f"{args.case} to {args.t_end:g} ms, {h1.steps} steps: "
+        f"1 thread {w1:.1f} s ({w1 / h1.steps * 1e3:.2f} ms/step), "
         f"2 threads {w2:.1f} s ({w2 / h2.steps * 1e3:.2f} ms/step), speed-up {w1 / w2:.2f}x, "
         f"histories {'bit-identical' if same else 'DIFFERENT'}; load average {os.getloadavg()[0]:.2f}"
     )

@@ -17,9 +17,9 @@ import numpy as np
 
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
+from pedcert.fe.simulate import run_model
 from pedcert.pedestrian.builder import build_am50, without_flesh
 from pedcert.pedestrian.kernel_blocks import pedestrian_blocks
-from pedcert.simulate import run_model
 
 #: ms, the load case's step (loadcase.runner: dt_mass_scale = 0.005, the flesh's own step is above it).
 #: The wall is a penalty k = 0.5 sfs m / dt^2 on each node (rigidwall.hpp), so the step sets its stiffness:

@@ -26,9 +26,9 @@ def run_steps(run_dir: Path | None, case: str) -> int | None:
 
 def main() -> None:
     from pedcert.loadcase.assemble import assemble_case, prepare_decks
+    from pedcert.loadcase.cases import select_cases
     from pedcert.loadcase.runner import DEFAULT_SETTINGS
     from pedcert.loadcase.steps import step_report
-    from pedcert.loadcases import select_cases
 
     ap = argparse.ArgumentParser()
     ap.add_argument("--cases", default="")

@@ -1,4 +1,4 @@
-"""Private compiled kernel. Use pedcert.simulate instead."""
+"""Private compiled kernel. Use pedcert.fe.simulate instead."""
 
 from collections.abc import Callable
 

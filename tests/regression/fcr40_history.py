@@ -36,10 +36,10 @@ def digest(a: np.ndarray) -> str:
 
 def run_history(threads: int = 1) -> dict[str, np.ndarray]:
     """Run FCR40 to T_END_MS; the arrays compared bit for bit, plus digests of the full final state."""
+    from pedcert.fe.simulate import run_model
     from pedcert.loadcase.assemble import assemble_case, prepare_decks
+    from pedcert.loadcase.cases import select_cases
     from pedcert.loadcase.runner import DEFAULT_SETTINGS
-    from pedcert.loadcases import select_cases
-    from pedcert.simulate import run_model
 
     s = {**DEFAULT_SETTINGS, "t_end": T_END_MS}
     case = select_cases(CASE)[0]

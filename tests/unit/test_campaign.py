@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from pedcert.campaign import CaseJob, CaseOutcome, exit_code, run_cases, summary_rows
+from pedcert.loadcase.campaign import CaseJob, CaseOutcome, exit_code, run_cases, summary_rows
 
 
 def fake_runner(job: CaseJob) -> CaseOutcome:

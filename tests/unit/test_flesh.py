@@ -78,9 +78,9 @@ def _patch_run(surface: str, thick: float, mass: float, speed: float, t_end: flo
     from pedcert.fe.model import Control, FEModel
     from pedcert.fe.rigid import RigidBodies, RigidBody
     from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
+    from pedcert.fe.simulate import run_model
     from pedcert.pedestrian.deck_export import FLESH_ELFORM, deck_foam
     from pedcert.pedestrian.model import Segment
-    from pedcert.simulate import run_model
 
     law = load_soft_tissue()[surface]
     nodes, elems = brick_mesh(2, 2, 1, side, side, thick)  # z = 0: skin on the wall, z = thick: bone plate

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pedcert.simulate import inspect_model
+from pedcert.fe.simulate import inspect_model
 from pedcert.vehicles.assembly import cylinder_mesh, frame_angle, frame_rotation_deck, impactor_model
 from pedcert.vehicles.impactor import travel_direction
 

@@ -43,7 +43,7 @@ def _plate_onto_floor(with_other_interface: bool, end_stop_margin_mm: float = 0.
     if with_other_interface:
         # small margin: rebuilds after every 1 mm of plate motion
         cb.interfaces.append(Interface("other", plate, far, margin=2.0))
-    from pedcert.simulate import run_model
+    from pedcert.fe.simulate import run_model
 
     m = FEModel(
         nodes=nodes,

@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pedcert.campaign import CaseJob
 from pedcert.fe.materials import MaterialTable
 from pedcert.loadcase.assemble import ZONES, assemble_case, hit_table7
+from pedcert.loadcase.campaign import CaseJob
+from pedcert.loadcase.cases import select_cases
 from pedcert.loadcase.outputs import tape_path, wad_of_point
-from pedcert.loadcases import select_cases
 from pedcert.vehicles.kernel_blocks import vehicle_blocks
 from pedcert.vehicles.mesh import build_mesh
 from pedcert.vehicles.mesh_ops import sliver_columns
@@ -59,7 +59,7 @@ def test_vehicle_blocks_carry_the_table_b1_mass(shape):
     assert np.all(vb.velocity[free] == [11.0, 0.0, 0.0])
     from pedcert.fe.model import Control, FEModel
     from pedcert.fe.rigid import RigidBodies
-    from pedcert.simulate import inspect_model
+    from pedcert.fe.simulate import inspect_model
 
     m = FEModel(vb.nodes, Control(t_end=1.0), stages=[table, vb.shells, vb.hexas, RigidBodies([vb.body])])
     total = vb.body.mass + inspect_model(m)["node_mass_total"]

@@ -2,7 +2,7 @@
 
 import pytest
 
-from pedcert.loadcases import all_cases, load_setup, select_cases
+from pedcert.loadcase.cases import all_cases, load_setup, select_cases
 
 
 def test_twelve_cases_in_table7_order():

@@ -22,7 +22,7 @@ from pedcert.deck.writer import deck_text
 from pedcert.fe.contact import DEFAULT_SCALE
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
-from pedcert.loadcases import load_setup
+from pedcert.loadcase.cases import load_setup
 from pedcert.pedestrian.builder import build_am50, place_in_vehicle
 from pedcert.pedestrian.deck_export import NODE_BASE, pedestrian_deck, reference_deck_text
 from pedcert.pedestrian.kernel_blocks import pedestrian_blocks
@@ -105,7 +105,7 @@ def test_standing_run_is_bitwise_the_same(both):
     the penalty ground force oscillates about the weight 77 kg * g = 0.755 kN (sample mean over 1..10 ms
     within 10 %; measured 0.79 kN) while every landmark stays within 0.1 mm (measured 0.014 mm; 0.0002 mm
     before the flesh)."""
-    from pedcert.simulate import run_model
+    from pedcert.fe.simulate import run_model
 
     deck_model, direct, _ = both
     ha, hb = run_model(deck_model), run_model(direct)

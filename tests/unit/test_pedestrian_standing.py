@@ -16,10 +16,10 @@ pytest.importorskip("pedcert._core", reason="the compiled kernel is not built")
 
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
-from pedcert.loadcases import load_setup
+from pedcert.fe.simulate import run_model
+from pedcert.loadcase.cases import load_setup
 from pedcert.pedestrian.builder import build_am50, place_in_vehicle, without_flesh
 from pedcert.pedestrian.kernel_blocks import pedestrian_blocks
-from pedcert.simulate import run_model
 from pedcert.units import G_PROTOCOL
 
 UPPER_BODY = ("head", "neck", "thorax", "abdomen", "upper_arm_r", "upper_arm_l", "forearm_r", "forearm_l")

@@ -15,11 +15,11 @@ import h5py
 import numpy as np
 import pytest
 
-from pedcert.campaign import CaseJob
 from pedcert.deck import read_deck
 from pedcert.loadcase.assemble import assemble_case, prepare_decks
+from pedcert.loadcase.campaign import CaseJob
+from pedcert.loadcase.cases import select_cases
 from pedcert.loadcase.runner import DEFAULT_SETTINGS, run_case
-from pedcert.loadcases import select_cases
 from pedcert.results.hdf5 import read_results_h5
 from pedcert.solve import solve_deck
 

@@ -57,7 +57,7 @@ def test_twelve_point_curve_hu_shape_tc_compile_to_the_kernel_foam(tmp_path):
 
 
 def test_written_foam_deck_solves_to_the_in_memory_model_bit_for_bit(tmp_path):
-    from pedcert.simulate import run_model
+    from pedcert.fe.simulate import run_model
 
     deck = foam_cube()
     direct, _ = compile_deck(deck)

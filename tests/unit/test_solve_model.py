@@ -9,7 +9,7 @@ import pytest
 from pedcert.deck import Deck, DeckError, read_deck, write_deck
 from pedcert.fe.hexas import brick_mesh
 from pedcert.fe.materials import Foam, Plastic
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 from pedcert.solve import compile_deck
 from tests.unit.solve_decks import STEEL, pendulum
 

@@ -12,7 +12,7 @@ from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Elastic, MaterialTable, Part, Rigid
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import DOFS, RigidBodies, body_from_parts
-from pedcert.simulate import KernelHistory, run_model
+from pedcert.fe.simulate import KernelHistory, run_model
 from pedcert.solve import compile_deck
 from tests.unit.solve_decks import STEEL, bar_on_plate
 

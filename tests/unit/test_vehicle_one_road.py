@@ -142,7 +142,7 @@ def test_kernel_mass_is_table_b1(both):
     """Body mass (rigid elements + the element mass at body nodes) + free nodal mass = table B-1, 1540 kg
     for FCR, to 1e-6 (the kernel's element areas and volumes and the body's exact moments are different
     quadratures of the same warped elements; measured 2.6e-7)."""
-    from pedcert.simulate import inspect_model
+    from pedcert.fe.simulate import inspect_model
 
     deck_model, _, _ = both
     (bodies,) = [s for s in deck_model.stages if isinstance(s, RigidBodies)]
@@ -155,7 +155,7 @@ def test_kernel_mass_is_table_b1(both):
 def test_vehicle_into_a_wall_is_bitwise_the_same(both):
     """2 ms into a rigid wall: identical steps, time, channels and node histories on both roads. The run did
     something: the wall pushes back (force > 1 kN), and the total energy stays within 1 % of the start."""
-    from pedcert.simulate import run_model
+    from pedcert.fe.simulate import run_model
 
     deck_model, direct, _ = both
     ha, hb = run_model(deck_model), run_model(direct)
@@ -215,7 +215,7 @@ def test_run_defaults_are_the_load_case_runner_defaults():
     for k in ("foam_single_layer", "foam_form", "sliver_ratio"):
         assert ex.RUN_DEFAULTS[k] == DEFAULT_SETTINGS[k], k
     assert DEFAULT_SETTINGS.get("end_stop_strain") == ex.RUN_DEFAULTS["end_stop_strain"]
-    from pedcert.loadcases import load_setup
+    from pedcert.loadcase.cases import load_setup
 
     assert ex.RUN_DEFAULTS["end_stop_vdc"] == float(load_setup()["contact_pedestrian_vehicle"]["vdc_percent"])
 

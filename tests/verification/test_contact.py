@@ -9,8 +9,8 @@ import pytest
 
 from pedcert.fe.contact import ContactBlock, ForceGroup, Interface, Surface
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import run_model
-from pedcert.verification_contact import (
+from pedcert.fe.simulate import run_model
+from pedcert.verification.contact import (
     G,
     ball_drop,
     ball_on_plane_model,
@@ -362,7 +362,7 @@ def test_bad_interface_is_named(change, message):
 
 def test_kernel_rejects_inconsistent_fields():
     """Kernel-side validation names the field: a group node that is not on side A."""
-    from pedcert.simulate import run_fields
+    from pedcert.fe.simulate import run_fields
 
     pn, ps = plane_grid(1, 1, 10.0)
     bn, bs = slider((5.0, 5.0, 1.0), 2.0, 4)

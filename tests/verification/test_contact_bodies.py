@@ -11,8 +11,8 @@ from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody
 from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
 from pedcert.fe.shells import ShellBlock
-from pedcert.simulate import run_model
-from pedcert.verification_contact import G, clamped_oscillator, plane_grid, slider
+from pedcert.fe.simulate import run_model
+from pedcert.verification.contact import G, clamped_oscillator, plane_grid, slider
 
 
 def _rigid_slider_model(wall: bool, dt=1e-3, sfs=0.0025, vdc=20.0):

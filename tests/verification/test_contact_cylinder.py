@@ -25,7 +25,7 @@ from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Elastic, MaterialTable, Part
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 
 W, H, ELEM, R, E, NU = 40.0, 20.0, 0.5, 50.0, 0.01, 0.3
 

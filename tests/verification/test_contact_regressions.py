@@ -27,8 +27,8 @@ from pedcert.fe.contact import ContactBlock, Interface, Surface
 from pedcert.fe.hexas import brick_mesh
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody
-from pedcert.simulate import run_model
-from pedcert.verification_contact import G, plane_grid, slider
+from pedcert.fe.simulate import run_model
+from pedcert.verification.contact import G, plane_grid, slider
 
 RHO = 7.85e-6  # kg/mm^3, steel (textbook)
 A = 10.0  # mm, cube edge

@@ -10,8 +10,8 @@ import pytest
 from pedcert.fe.contact import ContactBlock, Interface, Surface
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody
-from pedcert.simulate import run_model
-from pedcert.verification_contact import (
+from pedcert.fe.simulate import run_model
+from pedcert.verification.contact import (
     G,
     ball_on_plane_model,
     clamped_oscillator,

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from pedcert.fe.model import Control, FEModel, Sensor
-from pedcert.simulate import inspect_model, run_model
-from pedcert.verification import free_fall
+from pedcert.fe.simulate import inspect_model, run_model
+from pedcert.verification.cases import free_fall
 
 
 def test_free_fall_is_exact():
@@ -69,7 +69,7 @@ def test_bad_input_names_the_field(mutate, message):
     )
     fields = model.compile()
     mutate(fields)
-    from pedcert.simulate import run_fields
+    from pedcert.fe.simulate import run_fields
 
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
         run_fields(fields)

@@ -7,8 +7,8 @@ from pedcert.fe.curve import Curve
 from pedcert.fe.discrete import DiscreteElements, RotationalSpring, Spring
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody
-from pedcert.simulate import inspect_model, run_fields, run_model
-from pedcert.verification_rigid import _zero_crossing_period
+from pedcert.fe.simulate import inspect_model, run_fields, run_model
+from pedcert.verification.rigid import _zero_crossing_period
 
 
 def _two_masses(spring: Spring, m=(2.0, 3.0), v=(0.0, 1.0), t_end=20.0, dt_max=1.0, **kw):

@@ -24,8 +24,8 @@ pytest.importorskip("pedcert._core", reason="the compiled kernel is not built")
 from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Foam, MaterialTable, Part
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import run_model
-from pedcert.verification_elements import foam_figures, foam_nonlinear_curve
+from pedcert.fe.simulate import run_model
+from pedcert.verification.elements import foam_figures, foam_nonlinear_curve
 
 REFERENCE = Path(__file__).resolve().parents[1] / "data" / "foam" / "b6_ab_law_reference.npz"
 

@@ -6,8 +6,8 @@ import pytest
 from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Elastic, MaterialTable, Part
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import inspect_model, run_model
-from pedcert.verification_elements import patch_tests
+from pedcert.fe.simulate import inspect_model, run_model
+from pedcert.verification.elements import patch_tests
 
 
 @pytest.mark.parametrize("form", [1, 2])
@@ -73,7 +73,7 @@ def test_time_step_collapse_names_the_controlling_element():
     )
     fields = model.compile()
     fields["control_dt_abort_ratio"] = np.float64(0.9)
-    from pedcert.simulate import run_fields
+    from pedcert.fe.simulate import run_fields
 
     h = run_fields(fields)
     assert h.status == "unstable"
@@ -91,7 +91,7 @@ def test_time_step_collapse_names_the_controlling_element():
     ],
 )
 def test_bad_hexa_input_names_the_field(field, value, message):
-    from pedcert.simulate import run_fields
+    from pedcert.fe.simulate import run_fields
 
     nodes, elems = brick_mesh(1, 1, 1, 2.0, 2.0, 2.0)
     model = FEModel(
@@ -111,7 +111,7 @@ def test_rigid_rotation_is_stress_free():
     (rho w^2 r^2 ~ 4e-9 GPa, energy ~1e-16 J): E_int < 1e-7 E_kin. Measured: 4e-10 (hexahedra,
     Jaumann), 1.4e-8 (BT shell, frame plus first-order relative-spin correction)."""
     from pedcert.fe.shells import ShellBlock, plate_mesh
-    from pedcert.verification_elements import STEEL
+    from pedcert.verification.elements import STEEL
 
     w = 0.05
     for kind in ("hexa1", "hexa2", "shell"):

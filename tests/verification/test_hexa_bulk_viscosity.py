@@ -19,7 +19,7 @@ import pytest
 from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Elastic, MaterialTable, Part
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 
 A, V, RHO0, E = 10.0, 1.0, 1.0e-6, 1.0e-3  # mm, mm/ms, kg/mm^3, GPa
 Q1, Q2 = 1.5, 0.06

@@ -18,7 +18,7 @@ pytest.importorskip("pedcert._core", reason="the compiled kernel is not built")
 from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Elastic, MaterialTable, Part
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 
 A, V, RHO, E = 10.0, 20.0, 1.0e-9, 1.0e-6  # mm, mm/ms, kg/mm^3, GPa
 

@@ -28,7 +28,7 @@ pytest.importorskip("pedcert._core", reason="the compiled kernel is not built")
 from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Foam, MaterialTable, Part
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 
 A = 10.0  # mm
 # A foam of the table B-6 kind (GPa, strains): soft plateau, stiff compaction beyond 60 %.

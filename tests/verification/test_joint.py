@@ -7,8 +7,8 @@ from scipy.integrate import solve_ivp
 from pedcert.fe.joints import Joint, Joints
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody
-from pedcert.simulate import run_fields, run_model
-from pedcert.verification_rigid import (
+from pedcert.fe.simulate import run_fields, run_model
+from pedcert.verification.rigid import (
     _rigid_model,
     _rod,
     compound_pendulum,
@@ -23,7 +23,7 @@ from pedcert.verification_rigid import (
     "case", [compound_pendulum, double_pendulum, joint_stop, rotational_oscillator, hanging_chain]
 )
 def test_closed_form_case(case):
-    """Closed forms in each case's docstring (pedcert.verification)."""
+    """Closed forms in each case's docstring (pedcert.verification.cases)."""
     for fig in case():
         assert fig.passed, fig
 
@@ -36,7 +36,7 @@ def test_double_pendulum_matches_lagrangian_ode():
     a = m1 L^2/4 + I1 + m2 L^2, b = m2 L^2/2, c = m2 L^2/4 + I2, integrated by RK45
     (rtol 1e-10). Released at 60 deg: both angles agree within 2e-3 rad over the first 600 ms."""
     from pedcert.fe.joints import Joint as J
-    from pedcert.verification_rigid import _rigid_model as rm
+    from pedcert.verification.rigid import _rigid_model as rm
 
     g, L, m1, m2 = 9.81e-3, 600.0, 3.0, 1.5
     a0 = np.radians(60.0)
@@ -274,7 +274,7 @@ def test_stiff_stop_sets_the_stable_step():
     """User stiffness is physical, so it may bound the step: a stop k = 1e6 kN mm/rad on a
     revolute joint of a body with I_min = 200 kg mm^2 (ground side rigid): dt = 2 sqrt(I/k)
     = 0.028 ms, the kernel's first step tssfac times it. The penalty joint itself never does."""
-    from pedcert.simulate import inspect_model
+    from pedcert.fe.simulate import inspect_model
 
     inertia, cog = _rod(1.0, 400.0, (0, 0, -200.0))
     body = RigidBody(nodes=(), mass=1.0, cog=cog, inertia=inertia)

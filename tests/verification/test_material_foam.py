@@ -8,7 +8,7 @@ a full unload dissipates the fraction AB of the loading energy (foam.hpp). Toler
 import pytest
 
 from pedcert.fe.materials import Foam
-from pedcert.verification_elements import b6_foam, foam_b6_bumper, foam_block_compression, foam_figures
+from pedcert.verification.elements import b6_foam, foam_b6_bumper, foam_block_compression, foam_figures
 
 
 def test_b6_bumper_foam_cycle():
@@ -31,7 +31,7 @@ def test_bad_foam_parameters_named():
     from pedcert.fe.hexas import HexaBlock, brick_mesh
     from pedcert.fe.materials import MaterialTable, Part
     from pedcert.fe.model import Control, FEModel
-    from pedcert.simulate import run_model
+    from pedcert.fe.simulate import run_model
 
     nodes, elems = brick_mesh(1, 1, 1, 1.0, 1.0, 1.0)
     foam = Foam.b6(rho=7e-8, T1=1e-4, T2=1e-5, T3=1e-3, E1=0.5, E2=0.3, AB=0.95)

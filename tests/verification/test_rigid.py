@@ -6,8 +6,8 @@ import pytest
 from pedcert.fe.discrete import DiscreteElements, RotationalSpring, Spring
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigid import RigidBodies, RigidBody, hexa_moments, shell_moments
-from pedcert.simulate import run_fields, run_model
-from pedcert.verification_rigid import hanging_chain_model, rigid_torque_free
+from pedcert.fe.simulate import run_fields, run_model
+from pedcert.verification.rigid import hanging_chain_model, rigid_torque_free
 
 
 def test_torque_free_body_conserves_momentum_and_energy_and_flips_about_intermediate_axis():
@@ -75,7 +75,7 @@ def test_single_free_rotation_axis_with_products_of_inertia():
     """Rotation about global z only (rx, ry fixed) with a full inertia tensor and a rotational
     spring k about z: T = 2 pi sqrt(I_zz / k), I_zz the global zz component = 6e4 kg mm^2,
     k = 100 kN mm/rad -> 153.9 ms; x, y rotation stay exactly zero."""
-    from pedcert.verification_rigid import _zero_crossing_period
+    from pedcert.verification.rigid import _zero_crossing_period
 
     inertia = np.array([[4e4, 1e3, -2e3], [1e3, 5e4, 5e2], [-2e3, 5e2, 6e4]])
     body = RigidBody(
@@ -269,7 +269,7 @@ def test_body_from_parts_keeps_the_mass_of_attached_deformable_elements():
     from pedcert.fe.hexas import HexaBlock, brick_mesh
     from pedcert.fe.materials import Elastic, MaterialTable, Part, Rigid
     from pedcert.fe.rigid import body_from_parts
-    from pedcert.simulate import inspect_model
+    from pedcert.fe.simulate import inspect_model
 
     rho0, rho1 = 7.85e-6, 1e-6
     nodes, elems = brick_mesh(2, 1, 1, 20.0, 10.0, 10.0)

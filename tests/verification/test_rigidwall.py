@@ -5,8 +5,8 @@ import pytest
 
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
-from pedcert.simulate import run_model
-from pedcert.verification_contact import G, fitted_acceleration, incline_model, wall_drop
+from pedcert.fe.simulate import run_model
+from pedcert.verification.contact import G, fitted_acceleration, incline_model, wall_drop
 
 
 def test_wall_drop_matches_damped_oscillator():
@@ -82,7 +82,7 @@ def test_bad_wall_is_named(change, message):
 
 
 def test_kernel_rejects_bad_wall_fields():
-    from pedcert.simulate import run_fields
+    from pedcert.fe.simulate import run_fields
 
     f = _bouncer([[0, 0, 1]], [[0, 0, 0]], RigidWall("W", (0, 0, 0), (0, 0, 1), np.array([0]))).compile()
     f["rigidwall_normal"] = np.zeros((1, 3))

@@ -6,8 +6,8 @@ import pytest
 from pedcert.fe.materials import Elastic, MaterialTable, Part, Rigid
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.shells import ShellBlock, plate_mesh
-from pedcert.simulate import run_model
-from pedcert.verification_elements import (
+from pedcert.fe.simulate import run_model
+from pedcert.verification.elements import (
     STEEL,
     TOL_PATCH,
     _heavy_patch,

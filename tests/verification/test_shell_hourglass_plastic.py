@@ -26,7 +26,7 @@ pytest.importorskip("pedcert._core", reason="the compiled kernel is not built")
 from pedcert.fe.materials import Elastic, MaterialTable, Part, Plastic
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.shells import ShellBlock, plate_mesh
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 
 E, NU, RHO, H = 210.0, 0.3, 7.85e-6, 0.355  # GPa, -, kg/mm^3, GPa (the GV bonnet steel's tangent)
 A = 40.0  # mm, element side

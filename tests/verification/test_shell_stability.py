@@ -10,7 +10,7 @@ import pytest
 from pedcert.fe.materials import Elastic, MaterialTable, Part
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.shells import ShellBlock, plate_mesh
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 
 #: Bound on E_total / E_total(0). A random nodal velocity field excites grid-scale modes near
 #: w dt ~ 1.8, whose kinetic energy from averaged half-step velocities is measured with an error
@@ -51,7 +51,7 @@ def test_energy_blow_up_is_reported_unstable_not_finished():
     If a later fix makes this input stable, the first assertion tells so: then pick another
     unstable input, the check itself must keep being tested."""
     from pedcert.fe.contact import ContactBlock, Interface, Surface
-    from pedcert.verification_contact import G, plane_grid, slider
+    from pedcert.verification.contact import G, plane_grid, slider
 
     pn, ps = plane_grid(1, 1, 100.0, -50.0, -50.0)
     bn, bs = slider((0.0, 0.0, 0.2), 10.0, len(pn))

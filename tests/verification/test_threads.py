@@ -6,7 +6,7 @@ from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Elastic, Foam, MaterialTable, Part, Plastic
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.shells import ShellBlock, plate_mesh
-from pedcert.simulate import run_model
+from pedcert.fe.simulate import run_model
 
 
 def mixed_model(threads: int) -> FEModel:

@@ -2,10 +2,10 @@
 
 Closed form: free-free bar, first mode period T = 2 L / c, c = sqrt(E / rho) = 5172.2 m/s;
 tolerance 2 % (issue 2). Energy drift over 10 periods < 1 % (issue 2). The cases and their
-tolerances live in pedcert.verification_elements.
+tolerances live in pedcert.verification.elements.
 """
 
-from pedcert.verification_elements import bar_waves
+from pedcert.verification.elements import bar_waves
 
 
 def test_bar_and_strip_wave_speed_and_energy_drift():

@@ -9,7 +9,7 @@ def demo(
     threads: int = typer.Option(1, "--threads", min=1, help="Kernel threads."),
 ) -> None:
     """Run the kernel verification cases and print measured against closed-form values."""
-    from pedcert.verification import run_all
+    from pedcert.verification.cases import run_all
 
     failed = 0
     typer.echo(f"{'case':38s} {'quantity':28s} {'kernel':>14s} {'closed form':>14s} {'error':>9s}")

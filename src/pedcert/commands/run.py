@@ -47,7 +47,6 @@ def run(
     ] = False,
 ) -> None:
     """Simulate the load cases; exit 0 all ran, 3 any case failed, 2 bad input."""
-    from pedcert.campaign import default_workers
     from pedcert.commands._options import (
         OptionError,
         exit_on_option_error,
@@ -56,10 +55,11 @@ def run(
         writable_dir,
     )
     from pedcert.deck import DeckError
+    from pedcert.loadcase.campaign import default_workers
+    from pedcert.loadcase.cases import select_cases
     from pedcert.loadcase.pipeline import RunOptions, execute_run, prepare_run
     from pedcert.loadcase.report import summary_with_table7
     from pedcert.loadcase.runner import DEFAULT_SETTINGS
-    from pedcert.loadcases import select_cases
 
     try:
         non_empty(cases, "--cases")

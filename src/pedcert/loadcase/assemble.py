@@ -27,8 +27,8 @@ import numpy as np
 
 from pedcert.data import reference_file
 from pedcert.loadcase import decks as D
+from pedcert.loadcase.cases import LoadCase, load_setup
 from pedcert.loadcase.pedestrian_input import PedestrianInput, load_pedestrian
-from pedcert.loadcases import LoadCase, load_setup
 
 #: The lower-extremity-bumper group that defines C (thesis 2.4.2).
 C_GROUP = "LEGS_BUMPER"

@@ -53,8 +53,8 @@ import numpy as np
 from pedcert.deck import Deck
 from pedcert.deck.writer import deck_text
 from pedcert.fe.contact import DEFAULT_SCALE as GROUND_PENALTY_SCALE
+from pedcert.loadcase.cases import LoadCase
 from pedcert.loadcase.pedestrian_input import PedestrianInput
-from pedcert.loadcases import LoadCase
 from pedcert.vehicles import export as VEH
 
 #: Ids of the master deck's own keywords (DESIGN: the vehicle and pedestrian decks stay below).

@@ -20,9 +20,9 @@ from __future__ import annotations
 import numpy as np
 
 from pedcert import criteria
+from pedcert.fe.simulate import KernelHistory
 from pedcert.loadcase.assemble import C_GROUP, H_GROUP, CaseModel
 from pedcert.results.case import FORCE_GROUPS, CaseResult
-from pedcert.simulate import KernelHistory
 from pedcert.units import G_PROTOCOL
 
 #: Marker of the note a case with deleted solids carries (the run prints it on the case line).

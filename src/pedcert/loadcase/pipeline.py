@@ -5,7 +5,7 @@ Two steps, so that a caller can report bad input (exit 2) before any simulation 
 1. :func:`prepare_run` reads the pedestrian deck, writes the case decks (the one road into the
    kernel, :func:`pedcert.loadcase.assemble.prepare_decks`) and compiles one of them up front, so a
    deck the kernel cannot take fails here, named with its file and line, and not as twelve failed cases.
-2. :func:`execute_run` runs the cases (:func:`pedcert.campaign.run_cases`), merges the per-case files
+2. :func:`execute_run` runs the cases (:func:`pedcert.loadcase.campaign.run_cases`), merges the per-case files
    into ``OUT/results.h5`` with the run's provenance, exports ISO-MME, writes the run report and,
    unless told not to, runs the checks and the dossier.
 
@@ -23,10 +23,10 @@ from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pedcert.campaign import CaseJob, CaseOutcome, default_workers, run_cases
+from pedcert.loadcase.campaign import CaseJob, CaseOutcome, default_workers, run_cases
+from pedcert.loadcase.cases import LoadCase
 from pedcert.loadcase.decks import CaseDeck
 from pedcert.loadcase.pedestrian_input import PedestrianInput
-from pedcert.loadcases import LoadCase
 
 
 @dataclass(frozen=True)
@@ -74,7 +74,7 @@ class RunResult:
 
     @property
     def exit_code(self) -> int:
-        from pedcert.campaign import exit_code
+        from pedcert.loadcase.campaign import exit_code
 
         return exit_code(self.outcomes)
 
@@ -111,12 +111,12 @@ def execute_run(
     ``runner``: the per-case worker (default :func:`pedcert.loadcase.runner.run_case`).
     """
     from pedcert import __version__
+    from pedcert.fe.simulate import kernel_build_info
     from pedcert.loadcase.report import write_run_report
     from pedcert.loadcase.runner import run_case
     from pedcert.results.case import ResultSet
     from pedcert.results.hdf5 import read_results_h5, write_results
     from pedcert.results.isomme import write_isomme_set
-    from pedcert.simulate import kernel_build_info
 
     out = Path(opts.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pedcert.campaign import SUMMARY_HEADER, CaseOutcome, summary_rows
+from pedcert.loadcase.campaign import SUMMARY_HEADER, CaseOutcome, summary_rows
 
 
 def format_table(header: list[str], rows: list[list[str]]) -> list[str]:

@@ -1,6 +1,6 @@
 """The per-case worker of ``pedcert run``: assemble, run the kernel, write ``OUT/cases/<CASE>.h5``.
 
-A ``CaseRunner`` for :func:`pedcert.campaign.run_cases`. The per-case file is written whatever the
+A ``CaseRunner`` for :func:`pedcert.loadcase.campaign.run_cases`. The per-case file is written whatever the
 kernel's outcome (the partial history of an unstable run too), so a failing case keeps its record.
 Settings (``CaseJob.settings``): element_size (mm), foam_form (1 | 2), dt_mass_scale (ms), dt_max
 (ms), t_end (ms, tests), threshold (kN), progress (bool: print a line per progress report).
@@ -13,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from pedcert.campaign import CaseJob, CaseOutcome
+from pedcert.loadcase.campaign import CaseJob, CaseOutcome
 
 #: Defaults of ``pedcert run`` (pedcert choices, reported in the run report).
 DEFAULT_SETTINGS = {
@@ -42,13 +42,13 @@ def case_file(out_dir: Path, case: str) -> Path:
 
 def run_case(job: CaseJob) -> CaseOutcome:
     """Build, run and write one case; never raises for a kernel failure (the outcome says it)."""
+    from pedcert.fe.simulate import run_model
     from pedcert.loadcase.assemble import assemble_case, prepare_decks
+    from pedcert.loadcase.cases import select_cases
     from pedcert.loadcase.outputs import DELETED_SOLIDS_NOTE, case_result
     from pedcert.loadcase.pedestrian_input import load_pedestrian
-    from pedcert.loadcases import select_cases
     from pedcert.results.case import ResultSet
     from pedcert.results.hdf5 import write_results
-    from pedcert.simulate import run_model
 
     s = {**DEFAULT_SETTINGS, **job.settings}
     case = select_cases(job.case)[0]

@@ -47,7 +47,8 @@ class StepReport:
             f"{self.case}: step target {self.dt_target_ms:g} ms (TSSFAC {self.tssfac:g}), first step "
             f"{self.dt_first_ms:.4g} ms" + (f", {self.steps} steps" if self.steps is not None else ""),
             "  added mass: " + ", ".join(f"{k} {v:.3f} kg" for k, v in self.added_mass_kg.items()),
-            "  element steps (physical, ms) per bin " + " ".join(_bin_label(i) for i in range(len(DT_BINS_MS) - 1)),
+            "  element steps (physical, ms) per bin "
+            + " ".join(_bin_label(i) for i in range(len(DT_BINS_MS) - 1)),
         ]
         for key, counts in self.histogram.items():
             out.append(f"    {key:18s} " + " ".join(f"{c:>7d}" for c in counts))
@@ -67,7 +68,7 @@ def _bin_label(i: int) -> str:
 
 def step_report(cm, steps: int | None = None) -> StepReport:
     """The step report of an assembled case (``loadcase.assemble.CaseModel``)."""
-    from pedcert.simulate import inspect_model
+    from pedcert.fe.simulate import inspect_model
 
     model = cm.model
     fields = model.compile()
@@ -88,9 +89,11 @@ def step_report(cm, steps: int | None = None) -> StepReport:
             side = "vehicle" if int(row) in veh else "pedestrian"
             pid = cm.part_ids[int(row)] if int(row) < len(cm.part_ids) else int(row)
             parts.append(
-                PartSteps(int(pid), side, kind, int(finite.size), float(finite.min()), float(np.median(finite)),
-                          float(madd[sel].sum()))
-            )  # fmt: skip
+                PartSteps(
+                    int(pid), side, kind, int(finite.size), float(finite.min()), float(np.median(finite)),
+                    float(madd[sel].sum()),
+                )
+            )
             added[side] += float(madd[sel].sum())
             key = f"{side}/{kind}"
             counts, _ = np.histogram(finite, bins=np.asarray(DT_BINS_MS))

@@ -207,7 +207,8 @@ def pedestrian_deck(model: PedestrianModel):
     d.add("SECTION_SHELL", secid=1, t1=1.0, t2=1.0, t3=1.0, t4=1.0)
     d.add("MAT_RIGID", mid=1, ro=RIGID_DENSITY, e=RIGID_MODULUS, pr=0.3)
     d.add("SECTION_SOLID", secid=2, elform=FLESH_ELFORM)
-    d.add("HOURGLASS_TITLE", title="flesh", hgid=FLESH_HOURGLASS_ID, ihq=FLESH_HOURGLASS_IHQ, qm=FLESH_HOURGLASS_QM)
+    hg = {"hgid": FLESH_HOURGLASS_ID, "ihq": FLESH_HOURGLASS_IHQ, "qm": FLESH_HOURGLASS_QM}
+    d.add("HOURGLASS_TITLE", title="flesh", **hg)
     t = SKIN_THICKNESS
     d.add("SECTION_SHELL", secid=3, t1=t, t2=t, t3=t, t4=t)
     d.add("MAT_NULL", mid=SKIN_MID, ro=SKIN_DENSITY)

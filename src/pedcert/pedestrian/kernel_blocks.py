@@ -113,7 +113,9 @@ def pedestrian_blocks(model: PedestrianModel, *, fixed_segments: tuple[str, ...]
         if seg.has_flesh:
             f = len(table.parts)
             table.materials.append(dx.deck_foam(seg, model.flesh[seg.surface]))
-            flesh_part = Part(material=f, hourglass_coef=dx.FLESH_HOURGLASS_QM, hexa_form=dx.FLESH_ELFORM, erode=True)
+            flesh_part = Part(
+                material=f, hourglass_coef=dx.FLESH_HOURGLASS_QM, hexa_form=dx.FLESH_ELFORM, erode=True
+            )
             table.parts.append(flesh_part)  # deck: PSFAIL, *HOURGLASS FLESH_HOURGLASS_ID
             flesh_parts[name] = f
             both = np.concatenate([bone_rows[name], shell_rows[name]])

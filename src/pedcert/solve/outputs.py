@@ -35,11 +35,11 @@ from pathlib import Path
 import numpy as np
 
 from pedcert.fe.model import FEModel
+from pedcert.fe.simulate import KernelHistory
 from pedcert.results.lsdyna.glstat import Glstat, write_glstat
 from pedcert.results.lsdyna.matsum import Matsum, write_matsum
 from pedcert.results.lsdyna.nodout import Nodout, write_nodout
 from pedcert.results.lsdyna.rcforc import Rcforc, write_rcforc
-from pedcert.simulate import KernelHistory
 from pedcert.solve.compile import CompileReport
 from pedcert.staging import Staged, mark_stale
 

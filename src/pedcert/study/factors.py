@@ -94,7 +94,7 @@ def validate_factor(f, err) -> None:
     values = [*f.levels, *(f.range or ()), *([f.baseline] if f.baseline is not None else [])]
     lo = min(values)
     if f.kind == "collision_speed":
-        from pedcert.loadcases import load_setup
+        from pedcert.loadcase.cases import load_setup
 
         speeds = [float(s) for s in load_setup()["load_cases"]["speeds_kph"]]
         if f.range is not None:
@@ -141,7 +141,7 @@ def validate_factor(f, err) -> None:
 
 def apply(f, level: float, inputs: RunInputs) -> None:
     """Change ``inputs`` for factor ``f`` at ``level``."""
-    from pedcert.loadcases import LoadCase
+    from pedcert.loadcase.cases import LoadCase
     from pedcert.units import kph_to_mm_per_ms
 
     k = f.kind

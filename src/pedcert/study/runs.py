@@ -74,7 +74,7 @@ def run_key(deck_dir: Path, settings: dict) -> str:
 
 
 def build_inputs(study, point: dict, settings: dict):
-    from pedcert.loadcases import load_setup, select_cases
+    from pedcert.loadcase.cases import load_setup, select_cases
     from pedcert.study.factors import RunInputs, apply
 
     inputs = RunInputs(select_cases(",".join(study.cases)), dict(settings), copy.deepcopy(load_setup()))

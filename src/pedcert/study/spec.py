@@ -161,7 +161,7 @@ def load_study(path: Path) -> Study:
     cases = st.get("cases")
     if not isinstance(cases, list) or not cases or not all(isinstance(c, str) for c in cases):
         raise err("study.cases", 'expected a non-empty list of load case names, e.g. ["FCR40"]')
-    from pedcert.loadcases import select_cases
+    from pedcert.loadcase.cases import select_cases
 
     try:
         select_cases(",".join(cases))

@@ -98,7 +98,7 @@ def impactor_channels(channels: dict, time: np.ndarray, body: int, rotation: np.
 
 def run_impactor(im: ImpactorModel):
     """Run the model; returns (history, t, x_cog (n, 3), a_cog (n, 3)) in the vehicle frame."""
-    from pedcert.simulate import run_model
+    from pedcert.fe.simulate import run_model
 
     hist = run_model(im.model)
     x, a = impactor_channels(hist.channels, hist.time, im.body, im.rotation)

@@ -269,7 +269,7 @@ def _check_head_height(nod, hc_z0_mm: float, mapping: Mapping) -> None:
 
 
 def _check_speed(path: Path, vx0: float, case: str, units: str) -> None:
-    from pedcert.loadcases import all_cases
+    from pedcert.loadcase.cases import all_cases
 
     expected = next(c.speed for c in all_cases() if c.name == case)
     ratio = abs(vx0) / expected

@@ -67,7 +67,7 @@ class Mapping:
 
 
 def case_names() -> tuple[str, ...]:
-    from pedcert.loadcases import all_cases
+    from pedcert.loadcase.cases import all_cases
 
     return tuple(c.name for c in all_cases())
 

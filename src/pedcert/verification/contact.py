@@ -15,8 +15,8 @@ import numpy as np
 from pedcert.fe.contact import ContactBlock, Interface, Surface
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.rigidwall import RigidWall, RigidWallBlock
-from pedcert.simulate import run_model
-from pedcert.verification_figure import Figure
+from pedcert.fe.simulate import run_model
+from pedcert.verification.figure import Figure
 
 G = 9.81e-3  # mm/ms^2 (DESIGN.md section 2)
 

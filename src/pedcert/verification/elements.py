@@ -13,8 +13,8 @@ from pedcert.fe.hexas import HexaBlock, brick_mesh
 from pedcert.fe.materials import Elastic, Foam, MaterialTable, Part, Plastic
 from pedcert.fe.model import Control, FEModel
 from pedcert.fe.shells import ShellBlock, plate_mesh
-from pedcert.simulate import KernelHistory, run_model
-from pedcert.verification_figure import Figure
+from pedcert.fe.simulate import KernelHistory, run_model
+from pedcert.verification.figure import Figure
 
 # Tolerances (relative), one place, with the reason.
 TOL_WAVE = 0.02  # issue 2: wave speed within 2 % (lumped-mass dispersion at 50 elements/half-wave ~1e-4)

@@ -1,6 +1,6 @@
 """Closed-form verification cases of rigid bodies, joints and discrete elements (issue 3).
 
-Shared by `pedcert demo` and the tests; registered in ``pedcert.verification.CASES``.
+Shared by `pedcert demo` and the tests; registered in ``pedcert.verification.cases.CASES``.
 """
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import run_model
-from pedcert.verification_figure import Figure
+from pedcert.fe.simulate import run_model
+from pedcert.verification.figure import Figure
 
 
 def _rigid_model(

@@ -11,11 +11,11 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from pedcert.fe.model import Control, FEModel
-from pedcert.simulate import run_model
-from pedcert.verification_contact import CONTACT_CASES
-from pedcert.verification_elements import CASES as ELEMENT_CASES
-from pedcert.verification_figure import Figure
-from pedcert.verification_rigid import RIGID_CASES
+from pedcert.fe.simulate import run_model
+from pedcert.verification.contact import CONTACT_CASES
+from pedcert.verification.elements import CASES as ELEMENT_CASES
+from pedcert.verification.figure import Figure
+from pedcert.verification.rigid import RIGID_CASES
 
 __all__ = ["CASES", "Figure", "free_fall", "run_all"]
 

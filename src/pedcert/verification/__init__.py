@@ -1,0 +1,1 @@
+"""Closed-form verification cases of the kernel (pedcert demo, tests)."""
