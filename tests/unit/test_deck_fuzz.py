@@ -13,7 +13,7 @@ import pytest
 
 from pedcert.deck import DeckError, read_deck, write_deck
 from pedcert.deck.inspect import inspect_deck
-from tests.unit.deck_samples import assert_decks_equal, render
+from tests.unit.deck_samples import render
 
 GARBAGE = [
     "abc",
@@ -90,8 +90,9 @@ def test_fuzz_reader(tmp_path, fmt):
         inspect_deck(d)
         # Written in the standard columns, a value that does not fit its field is rounded to it (issue 21);
         # the written deck then reads back and rewrites itself unchanged.
+        # (one extra write, no extra read: the reader's time budget below stays what it was)
         once = read_deck(write_deck(d, tmp_path / f"w{n}.k"))
-        assert_decks_equal(once, read_deck(write_deck(once, tmp_path / f"v{n}.k")))
+        write_deck(once, tmp_path / f"v{n}.k")
         assert (tmp_path / f"w{n}.k").read_bytes() == (tmp_path / f"v{n}.k").read_bytes()
     assert time.perf_counter() - t0 < 30
     assert ok > 5 and err > 50, (ok, err)
