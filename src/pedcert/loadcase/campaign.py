@@ -21,6 +21,17 @@ from pathlib import Path
 STATUSES = ("ok", "no_head_impact", "unstable", "error")
 
 
+
+def local_process_pool(workers: int) -> ProcessPoolExecutor:
+    """Worker processes started with 'spawn', not 'fork': a process that has already run the kernel with
+    OpenMP threads (a test session, a library caller) holds libgomp's thread pool, and a forked child
+    that runs the kernel again can hang in it (seen: a study's workers asleep in the kernel after a
+    two-thread run in the same pytest process)."""
+    import multiprocessing
+
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+
+
 @dataclass(frozen=True)
 class CaseJob:
     """Everything a worker needs for one case; plain data so it pickles."""
@@ -98,7 +109,7 @@ def run_cases(
                 on_done(outcomes[-1])
         return outcomes
     own = executor is None
-    pool = executor or ProcessPoolExecutor(max_workers=workers)
+    pool = executor or local_process_pool(workers)
     try:
         futures: list[Future] = [pool.submit(_guarded, runner, job) for job in jobs]
         results: dict[int, CaseOutcome] = {}

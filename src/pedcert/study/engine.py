@@ -83,9 +83,9 @@ def make_executor(opts: StudyOptions):
 
     n = opts.workers or max(1, os.cpu_count() or 1)
     if opts.executor == "local":
-        from concurrent.futures import ProcessPoolExecutor
+        from pedcert.loadcase.campaign import local_process_pool
 
-        pool = ProcessPoolExecutor(max_workers=n)
+        pool = local_process_pool(n)
         return pool, n, lambda: pool.shutdown(wait=True, cancel_futures=True)
     if opts.executor == "dask":
         try:
