@@ -92,8 +92,8 @@ def test_solve_ignore_typo_is_refused(tmp_path):
 
 
 def test_solve_into_an_unwritable_folder_fails_before_the_kernel(tmp_path, not_a_dir, monkeypatch):
-    from pedcert.fe import simulate
     from pedcert.deck import write_deck
+    from pedcert.fe import simulate
     from tests.unit.solve_decks import bar_on_plate
 
     def no_kernel(*a, **k):

@@ -1,4 +1,4 @@
-"""Who made a file: command line, host, pedcert version and git commit (issue 20, provenance).
+"""Who made a file: command line, host, CPU, kernel build, pedcert version and git commit (issue 20).
 
 Recorded by the producer of a result set (``results.h5`` attributes ``written_by.*``) and by the
 checker (``verdict.json`` ``checker``), so a reviewer can tell which code made each side.
@@ -35,6 +35,31 @@ def git_commit() -> str:
     return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
+@functools.cache
+def cpu_model() -> str:
+    """The CPU's model name (Linux /proc/cpuinfo; else platform.processor()): results may differ between
+    CPUs in the last bits (issue 20 item 15), so every result records where it was made."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+@functools.cache
+def kernel_build() -> str:
+    """Compiler, build type and OpenMP of the compiled kernel, or why it is not there."""
+    try:
+        from pedcert.fe.simulate import kernel_build_info
+
+        info = kernel_build_info()
+    except (ImportError, OSError) as err:
+        return f"unavailable ({err})"
+    return ", ".join(f"{k} {info[k]}" for k in ("compiler", "build_type", "openmp") if k in info)
+
+
 def current() -> dict[str, str]:
     """This process: command line, host, pedcert version, git commit, Python and platform."""
     from pedcert import __version__
@@ -47,4 +72,6 @@ def current() -> dict[str, str]:
         "git_commit": git_commit() or "not a git checkout",
         "python": platform.python_version(),
         "platform": platform.platform(),
+        "cpu": cpu_model(),
+        "kernel_build": kernel_build(),
     }

@@ -101,3 +101,16 @@ def test_provenance_of_checker_and_producer(tmp_path):
     assert v["inputs"][0]["path"] == str(p.resolve())
     html = (out / "dossier.html").read_text()
     assert "checker: git_commit" in html and "written_by.host" in html
+
+
+def test_provenance_names_the_cpu_and_the_kernel_build():
+    """Issue 20 item 15: results can differ between CPUs in the last bits, so the producer's and the
+    checker's provenance name the CPU model and the kernel's compiler, build type and OpenMP."""
+    from pedcert import provenance
+    from pedcert.fe.simulate import kernel_build_info
+
+    p = provenance.current()
+    assert p["cpu"] and p["cpu"] != "unknown"
+    info = kernel_build_info()
+    expected = f"compiler {info['compiler']}, build_type {info['build_type']}, openmp {info['openmp']}"
+    assert p["kernel_build"] == expected

@@ -92,8 +92,8 @@ def deck_message(message: str, deck, rep: CompileReport) -> str:
 
 def solve_deck(path, out_dir=None, threads: int = 1, ignore=()) -> SolveReport:
     """Solve the deck at ``path``; outputs go to ``out_dir`` (default: the deck's folder)."""
-    from pedcert.fe import simulate
     from pedcert.deck import DeckError, read_deck
+    from pedcert.fe import simulate
     from pedcert.solve.outputs import write_outputs
     from pedcert.staging import ensure_writable
 
