@@ -10,24 +10,15 @@ reference is regenerated in the same commit and the commit says why.
 from __future__ import annotations
 
 import hashlib
-import platform
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from pedcert.provenance import cpu_model  # noqa: F401  (re-exported for the test and the writer)
+
 CASE = "FCR40"
 T_END_MS = 1.5  # 300 steps at 0.005 ms: every stage runs (the bumper meets the legs at about 0.6 ms)
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def digest(a: np.ndarray) -> str:

@@ -37,10 +37,8 @@ def summary_with_table7(outcomes: list[CaseOutcome]) -> list[str]:
     return format_table(header, rows)
 
 
-def quality_lines(results) -> list[str]:
-    """Per case: thesis 2.2.5 quality figures (hourglass share, energy balance, initial contact energy,
-    added mass share), with the rule set's limits, plus the kernel's step and wall time."""
-    from pedcert import criteria
+def quality_limits() -> tuple[dict[str, float], float]:
+    """Rule set tb024-v1-am50's thesis 2.2.5 quality limits (shares) and the initial-contact window (ms)."""
     from pedcert.rules.ruleset import load_ruleset
 
     rs = load_ruleset("tb024-v1-am50")
@@ -50,7 +48,15 @@ def quality_lines(results) -> list[str]:
         "initial_contact": float(rs.value("quality.initial_contact_max_share")),
         "added_mass": float(rs.value("quality.added_mass_max_share")),
     }
-    window = float(rs.value("quality.initial_contact_window_ms"))
+    return limits, float(rs.value("quality.initial_contact_window_ms"))
+
+
+def quality_lines(results) -> list[str]:
+    """Per case: thesis 2.2.5 quality figures (hourglass share, energy balance, initial contact energy,
+    added mass share), with the rule set's limits, plus the kernel's step and wall time."""
+    from pedcert import criteria
+
+    limits, window = quality_limits()
     header = [
         "case",
         "hourglass",

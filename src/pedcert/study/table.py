@@ -28,16 +28,9 @@ def _num(v) -> float | None:
 def case_rows(res) -> list[dict]:
     """Rows of a finished pipeline run (:class:`pedcert.loadcase.pipeline.RunResult`)."""
     from pedcert import criteria
-    from pedcert.rules.ruleset import load_ruleset
+    from pedcert.loadcase.report import quality_limits
 
-    rs = load_ruleset("tb024-v1-am50")
-    limits = {
-        "hourglass": float(rs.value("quality.hourglass_max_share")),
-        "total_energy": float(rs.value("quality.total_energy_max_deviation")),
-        "initial_contact": float(rs.value("quality.initial_contact_max_share")),
-        "added_mass": float(rs.value("quality.added_mass_max_share")),
-    }
-    window = float(rs.value("quality.initial_contact_window_ms"))
+    limits, window = quality_limits()
     rows = []
     cases = res.results.cases if res.results is not None else {}
     for o in res.outcomes:
