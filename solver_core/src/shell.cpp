@@ -43,6 +43,7 @@ inline double rot_inertia_factor(double area, double t) { return area / 8.0 + t 
 struct Frame {
   double e1[3], e2[3], e3[3];
   double xl[4], yl[4];  // local in-plane coordinates relative to the centre
+  double zl[4];         // warping heights relative to the centre, mm (z_a = zbar * (1,-1,1,-1))
   double area;
   double lmax;          // longest side, mm
 };
@@ -84,6 +85,7 @@ bool make_frame(const double x[4][3], Frame& fr) {
     }
     fr.xl[k] = r[0] * fr.e1[0] + r[1] * fr.e1[1] + r[2] * fr.e1[2];
     fr.yl[k] = r[0] * fr.e2[0] + r[1] * fr.e2[1] + r[2] * fr.e2[2];
+    fr.zl[k] = r[0] * fr.e3[0] + r[1] * fr.e3[1] + r[2] * fr.e3[2];
     fr.lmax = std::max(fr.lmax, std::sqrt(sd[0] * sd[0] + sd[1] * sd[1] + sd[2] * sd[2]));
   }
   fr.area = 0.5 * ((fr.xl[2] - fr.xl[0]) * (fr.yl[3] - fr.yl[1]) + (fr.xl[1] - fr.xl[3]) * (fr.yl[2] - fr.yl[0]));
@@ -311,6 +313,7 @@ void shell_forces(const Model& m, State& s) {
         bb += B1[a] * B1[a] + B2[a] * B2[a];
       }
       double gam[4], qd[5] = {0, 0, 0, 0, 0};
+      double gz = 0.0, rot_x = 0.0, rot_y = 0.0;
       for (int a = 0; a < 4; ++a) {
         gam[a] = hv[a] - hx * B1[a] - hy * B2[a];
         qd[0] += gam[a] * vl[a][0];
@@ -318,7 +321,17 @@ void shell_forces(const Model& m, State& s) {
         qd[2] += gam[a] * vl[a][2];
         qd[3] += gam[a] * wl[a][0];
         qd[4] += gam[a] * wl[a][1];
+        gz += gam[a] * fr.zl[a];
+        rot_x += B2[a] * vl[a][2];
+        rot_y -= B1[a] * vl[a][2];
       }
+      // Warped element: a rigid rotation (rot_x, rot_y) about the in-plane axes moves the nodes
+      // in-plane by rot x z_a, which is the membrane hourglass pattern (z_a = zbar h_a). Remove it
+      // from the membrane hourglass rates (the rigid-body projection of Belytschko, Wong and Chiang
+      // 1992 / Belytschko and Leviathan 1994, restricted to the two rotations the warping couples);
+      // the conjugate normal forces below keep the power Q . qd and the equilibrium exact.
+      qd[0] -= gz * rot_y;
+      qd[1] += gz * rot_x;
       const double km = hgc * Em * t * A * bb / 8.0;
       const double kw = hgc * Em * t * t * t * bb / 12.0;
       const double kr = hgc * Em * t * t * t * A * bb / 192.0;
@@ -352,7 +365,7 @@ void shell_forces(const Model& m, State& s) {
       for (int a = 0; a < 4; ++a) {
         fl[a][0] += gam[a] * Q[0];
         fl[a][1] += gam[a] * Q[1];
-        fl[a][2] += gam[a] * Q[2];
+        fl[a][2] += gam[a] * Q[2] + gz * (B1[a] * Q[0] + B2[a] * Q[1]);
         ml[a][0] += gam[a] * Q[3];
         ml[a][1] += gam[a] * Q[4];
       }
