@@ -29,7 +29,7 @@ from pedcert.fe.simulate import inspect_model, kernel_build_info, run_model
 
 STEEL = Elastic(rho=7.85e-6, E=210.0, nu=0.3)
 PLASTIC = Plastic(rho=7.85e-6, E=210.0, nu=0.3, curve=((0.0, 0.2), (0.1, 0.3)))
-FOAM = Foam(
+FOAM = Foam.b6(
     rho=7e-8, T1=6.337e-05, T2=7.743e-05, T3=5.127e-04, E1=0.2999, E2=0.8497, AB=0.95
 )  # table B-6 bumper
 

@@ -7,7 +7,9 @@
 #include <csignal>
 #include <mutex>
 
+#include "pedcert/elementary.hpp"
 #include "pedcert/kernel.hpp"
+#include "pedcert/sym3.hpp"
 
 #ifdef PEDCERT_OPENMP
 #include <omp.h>
@@ -210,6 +212,48 @@ py::dict build_info() {
   return d;
 }
 
+// Test hooks: the kernel's own elementary functions and 3x3 eigen-decomposition on numpy arrays.
+py::array_t<double> elementary_py(const std::string& name, py::array_t<double, py::array::c_style | py::array::forcecast> x,
+                                  py::object y_obj) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> y;
+  const bool binary = name == "atan2" || name == "pow";
+  if (binary) {
+    y = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(y_obj);
+    if (!y || y.size() != x.size()) throw py::value_error(name + " needs a second array of the same size");
+  }
+  py::array_t<double> out(x.size());
+  const double* xp = x.data();
+  const double* yp = binary ? y.data() : nullptr;
+  double* o = out.mutable_data();
+  const py::ssize_t n = x.size();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    if (name == "sin") o[i] = em::sin(xp[i]);
+    else if (name == "cos") o[i] = em::cos(xp[i]);
+    else if (name == "exp") o[i] = em::exp(xp[i]);
+    else if (name == "log") o[i] = em::log(xp[i]);
+    else if (name == "atan2") o[i] = em::atan2(xp[i], yp[i]);
+    else if (name == "pow") o[i] = em::pow(xp[i], yp[i]);
+    else throw py::value_error("unknown elementary function '" + name + "' (sin, cos, exp, log, atan2, pow)");
+  }
+  return out;
+}
+
+py::tuple sym3_eigen_py(py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+  if (a.ndim() != 2 || a.shape(1) != 6) throw py::value_error("sym3_eigen needs an (n, 6) array: a00 a11 a22 a01 a12 a20");
+  const py::ssize_t n = a.shape(0);
+  py::array_t<double> lam({n, py::ssize_t(3)}), vec({n, py::ssize_t(3), py::ssize_t(3)});
+  const double* ap = a.data();
+  double* lp = lam.mutable_data();
+  double* vp = vec.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    double v[3][3];
+    sym3_eigen(ap + 6 * i, lp + 3 * i, v);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) vp[9 * i + 3 * r + c] = v[r][c];
+  }
+  return py::make_tuple(lam, vec);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, mod) {
@@ -219,4 +263,8 @@ PYBIND11_MODULE(_core, mod) {
           "Compile the fields into a Model, run it to the end, return the recorded history.");
   mod.def("inspect", &inspect_py, py::arg("fields"), "Compile the fields and report sizes, mass and the first step.");
   mod.def("build_info", &build_info);
+  mod.def("_elementary", &elementary_py, py::arg("name"), py::arg("x"), py::arg("y") = py::none(),
+          "Test hook: the kernel's own sin, cos, exp, log, atan2(x, y), pow(x, y) on an array.");
+  mod.def("_sym3_eigen", &sym3_eigen_py, py::arg("a"),
+          "Test hook: eigenvalues (n, 3) and eigenvector columns (n, 3, 3) of symmetric 3x3 (n, 6).");
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "pedcert/contact.hpp"
+#include "pedcert/elementary.hpp"
 #include "pedcert/kernel.hpp"
 #include "pedcert/state.hpp"
 
@@ -36,7 +37,7 @@ void coulomb_return(double ft[3], const double n[3], double fn, const double vt[
   // Elastic trial (stick), then return to the Coulomb cone (slip).
   for (int k = 0; k < 3; ++k) ft[k] -= kt * dt * vt[k];
   const double speed = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
-  const double mu = fd + (fs - fd) * std::exp(-dc * speed);
+  const double mu = fd + (fs - fd) * em::exp(-dc * speed);
   const double limit = mu * std::max(fn, 0.0);
   const double trial = std::sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]);
   if (trial > limit) {

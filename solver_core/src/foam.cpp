@@ -1,8 +1,10 @@
 #include "pedcert/foam.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+
+#include "pedcert/elementary.hpp"
+#include "pedcert/sym3.hpp"
 
 namespace pedcert {
 
@@ -27,17 +29,17 @@ double foam_curve(const MaterialModel& mm, int64_t mat, double ec, double* slope
 
 double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], double sig[6], double& wmax,
                    double* loading_slope) {
-  using Eigen::Matrix3d;
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Fm(F);
-  const double J = Fm.determinant();
+  const double J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
+                   F[2] * (F[3] * F[7] - F[4] * F[6]);
   // Left stretch: b = F F^T = V^2 has the current principal directions n_i and lambda_i^2.
-  const Matrix3d b = Fm * Fm.transpose();
-  // Closed-form 3x3 eigen-decomposition (about 10x cheaper than the iterative solver); for equal
-  // principal stretches any orthonormal basis of the shared eigenspace gives the same stress.
-  Eigen::SelfAdjointEigenSolver<Matrix3d> eig;
-  eig.computeDirect(b);
-  const Eigen::Vector3d lam2 = eig.eigenvalues();
-  const Matrix3d& n = eig.eigenvectors();
+  double b[6];  // b00, b11, b22, b01, b12, b20
+  const int bi[6] = {0, 1, 2, 0, 1, 2}, bj[6] = {0, 1, 2, 1, 2, 0};
+  for (int k = 0; k < 6; ++k)
+    b[k] = F[3 * bi[k]] * F[3 * bj[k]] + F[3 * bi[k] + 1] * F[3 * bj[k] + 1] + F[3 * bi[k] + 2] * F[3 * bj[k] + 2];
+  // Closed-form 3x3 eigen-decomposition from the kernel's own elementary functions (pedcert/sym3.hpp);
+  // for equal principal stretches any orthonormal basis of the shared eigenspace gives the same stress.
+  double lam2[3], n[3][3];
+  sym3_eigen(b, lam2, n);
   const double T1 = mm.curve_y[mm.curve_ptr[mat]], TC = mm.p(mat, kTC);
   const double HU = mm.p(mat, kHU), shape = mm.p(mat, kShape);
   double lam[3], Tn[3], slope[3];
@@ -62,7 +64,7 @@ double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], doub
     wmax = W;  // on the loading curve
   } else if (wmax > 0.0) {
     // h = HU + (1 - HU) g with g = r^SHAPE: for HU = 0 exactly g (0 + 1 g), the AB law's value.
-    const double r = W / wmax, g = std::pow(r, shape);
+    const double r = W / wmax, g = em::pow(r, shape);
     h = HU + (1.0 - HU) * g;
     dh_scale = r > 0.0 ? (1.0 - HU) * shape * g / W : 0.0;  // dh/dW
   }
@@ -76,14 +78,10 @@ double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], doub
     }
   }
   // Biot principal stresses Tn -> Cauchy: sigma = (1/J) sum lambda_i Tn_i n_i n_i^T.
-  Matrix3d s = Matrix3d::Zero();
-  for (int i = 0; i < 3; ++i) s += (lam[i] * Tn[i] / J) * n.col(i) * n.col(i).transpose();
-  sig[0] = s(0, 0);
-  sig[1] = s(1, 1);
-  sig[2] = s(2, 2);
-  sig[3] = s(0, 1);
-  sig[4] = s(1, 2);
-  sig[5] = s(2, 0);
+  double sp[3];
+  for (int i = 0; i < 3; ++i) sp[i] = lam[i] * Tn[i] / J;
+  for (int k = 0; k < 6; ++k)
+    sig[k] = sp[0] * n[bi[k]][0] * n[bj[k]][0] + sp[1] * n[bi[k]][1] * n[bj[k]][1] + sp[2] * n[bi[k]][2] * n[bj[k]][2];
   if (loading_slope) *loading_slope = loading;
   return tangent;
 }

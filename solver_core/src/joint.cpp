@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pedcert/elementary.hpp"
 #include "pedcert/rigid.hpp"
 #include "pedcert/state.hpp"
 
@@ -208,7 +209,7 @@ void joint_forces(const Model& m, State& s) {
         st.theta_raw[3 * k + a] = raw[a];
       }
       const Vec3 a1 = FA.col(0);
-      const Vec3 a2 = FA * Vec3(0.0, std::cos(raw[0]), std::sin(raw[0]));
+      const Vec3 a2 = FA * Vec3(0.0, em::cos(raw[0]), em::sin(raw[0]));
       const Vec3 a3 = FB.col(2);
       double trip = a1.dot(a2.cross(a3));  // = cos(t2)
       if (std::abs(trip) < 1e-3) trip = trip < 0.0 ? -1e-3 : 1e-3;  // gimbal lock guard

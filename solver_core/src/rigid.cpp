@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pedcert/elementary.hpp"
 #include "pedcert/state.hpp"
 
 namespace pedcert {
@@ -186,7 +187,8 @@ static Quat free_rotation(const Quat& q, const Mat3& A0, const Vec3& I, const Ve
     // pi rotates by -ang about body axis k; the body rotates by +ang about it. One sin/cos
     // pair of the half angle serves both (the quaternion needs the half angle).
     const int i = (k + 1) % 3, j = (k + 2) % 3;
-    const double ch = std::cos(0.5 * ang), sh = std::sin(0.5 * ang);
+    double ch, sh;
+    em::sincos(0.5 * ang, sh, ch);
     const double c = ch * ch - sh * sh, sn = 2.0 * sh * ch;
     const double pi_i = c * pi[i] + sn * pi[j];
     const double pi_j = -sn * pi[i] + c * pi[j];

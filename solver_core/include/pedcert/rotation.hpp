@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "pedcert/elementary.hpp"
+
 namespace pedcert {
 
 using Vec3 = Eigen::Vector3d;
@@ -16,8 +18,8 @@ inline Quat quat_exp(const Vec3& phi) {
   const double a = phi.norm();
   const double h = 0.5 * a;
   // sin(h)/a by its Taylor series near 0 (error < 1e-17 for a < 1e-4).
-  const double s = a < 1e-4 ? 0.5 - a * a / 48.0 : std::sin(h) / a;
-  return Quat(std::cos(h), s * phi.x(), s * phi.y(), s * phi.z());
+  const double s = a < 1e-4 ? 0.5 - a * a / 48.0 : em::sin(h) / a;
+  return Quat(em::cos(h), s * phi.x(), s * phi.y(), s * phi.z());
 }
 
 // Rotation vector of a unit quaternion, angle in [0, pi].
@@ -27,20 +29,22 @@ inline Vec3 quat_log(const Quat& q) {
   const double w = q.w() < 0.0 ? -q.w() : q.w();
   const double sgn = q.w() < 0.0 ? -1.0 : 1.0;
   if (sv < 1e-12) return 2.0 * sgn * v;  // angle = 2 sv to first order
-  return (2.0 * std::atan2(sv, w) / sv) * sgn * v;
+  return (2.0 * em::atan2(sv, w) / sv) * sgn * v;
 }
 
 // Cardan angles (a, b, c) of R = Rx(a) Ry(b) Rz(c) (intrinsic x-y'-z''), b in [-pi/2, pi/2].
 inline Vec3 cardan_xyz(const Mat3& R) {
-  const double a = std::atan2(-R(1, 2), R(2, 2));
-  const double b = std::atan2(R(0, 2), std::hypot(R(1, 2), R(2, 2)));
-  const double c = std::atan2(-R(0, 1), R(0, 0));
+  const double a = em::atan2(-R(1, 2), R(2, 2));
+  const double b = em::atan2(R(0, 2), std::sqrt(R(1, 2) * R(1, 2) + R(2, 2) * R(2, 2)));  // entries <= 1
+  const double c = em::atan2(-R(0, 1), R(0, 0));
   return Vec3(a, b, c);
 }
 
 inline Mat3 rot_x(double a) {
   Mat3 R;
-  R << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
+  double s, c;
+  em::sincos(a, s, c);
+  R << 1, 0, 0, 0, c, -s, 0, s, c;
   return R;
 }
 

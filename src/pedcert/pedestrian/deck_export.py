@@ -73,6 +73,9 @@ RATE_SPAN = 1.0  # rad/ms, abscissa range of the joint damping curves
 COORD_ARM = 100.0  # mm, joint node to the coordinate nodes N2 (on e1) and N3 (on e2); assumption
 
 
+ROUND_OFF_INERTIA = 1e-9  # relative to the largest entry: below it an inertia entry is round-off
+
+
 def _sig(x, digits: int = 7):
     """Round to ``digits`` significant digits so values fit the standard 10/16/20-wide fields."""
     a = np.asarray(x, dtype=float)
@@ -118,15 +121,20 @@ def header_comment(model: PedestrianModel) -> list[str]:
 
 # ------------------------------------------------------------ the deck's numbers (shared with kernel_blocks)
 def deck_point(p) -> np.ndarray:
-    """A position as the deck holds it (mm, 3 decimals: 16-wide *NODE fields)."""
-    return np.round(np.asarray(p, float), 3)
+    """A position as the deck holds it (mm, 3 decimals: 16-wide *NODE fields). + 0.0 turns -0.0 into 0.0:
+    the sign of a coordinate that rounds to zero is that of its round-off, which may differ by CPU."""
+    return np.round(np.asarray(p, float), 3) + 0.0
 
 
 def deck_mass_properties(seg) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass kg, CoG mm, symmetric inertia kg*mm^2 from the upper triangle) of the segment's rigid part as
     *PART_INERTIA holds them."""
     mass, cog, inertia = seg.rigid_properties()
-    i = portable(_sig(inertia, 6), 10)  # the 10-wide *PART_INERTIA fields (round-off products of inertia)
+    # Products of inertia of round-off size (1e-13 kg mm^2 against moments of 1e2-1e5) are zero: their
+    # last digits followed numpy's CPU-dispatched loops, so the deck built on an Intel and an AMD CPU
+    # differed there (issue 20 item 15). The real ones (arms) are 8e-4 of the largest moment or more; round-off is 1e-17.
+    inertia = np.where(np.abs(inertia) < ROUND_OFF_INERTIA * np.abs(inertia).max(), 0.0, inertia)
+    i = portable(_sig(inertia, 6), 10)  # the 10-wide *PART_INERTIA fields
     ixx, ixy, ixz, iyy, iyz, izz = (
         float(i[a, b]) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
     )

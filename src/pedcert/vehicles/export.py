@@ -28,7 +28,9 @@ Run option -> keyword (what the kernel does with it, ``pedcert.solve`` honours e
 * mesh parts: *PART (HGID = 7301 on every deformable part), *NODE, *ELEMENT_SHELL, *ELEMENT_SOLID.
 * interface / wrapping shells: *SECTION_SHELL ELFORM 2 (Belytschko-Tsay), NIP 2, T1..T4 = TH;
   *MAT_PIECEWISE_LINEAR_PLASTICITY SIGY, ETAN (interface_materials.toml; hardening E ETAN/(E - ETAN)).
-* ``foam_form`` 1 | 2: *SECTION_SOLID ELFORM 1 (one point) or 2 (selective-reduced);
+* ``foam_form`` 1 | 2: *SECTION_SOLID ELFORM 1 (one point) or 2 (selective-reduced) for every area; with 1,
+  the areas of pedcert_assumptions.toml [foam] sri_areas (spoiler, bonnet leading edge) stay ELFORM 2
+  (:func:`foam_elform`: there the one-point foam fails the hourglass criterion);
   *MAT_LOW_DENSITY_FOAM: table B-6 loading curve as *DEFINE_CURVE (nominal stress GPa / strain),
   E = T1, HU = 0, SHAPE = AB / (1 - AB): LS-DYNA's unloading stress factor 1 - (1 - HU)(1 - (W/Wmax)^SHAPE)
   is then (W/Wmax)^SHAPE, which dissipates AB of the loading energy on a full unload, the table B-6
@@ -78,7 +80,7 @@ from pedcert.deck import write_deck as _write
 from pedcert.vehicles.materials import FoamMaterial, PlasticMaterial, RigidMaterial, vehicle_materials
 from pedcert.vehicles.mesh import VehicleMesh, build_mesh, resolve_wall_rows, shell_areas
 from pedcert.vehicles.mesh_ops import collapse_foam_layers, sliver_columns
-from pedcert.vehicles.tables import REGIONS, load_b6
+from pedcert.vehicles.tables import REGIONS, load_assumptions, load_b6
 
 #: Id bands (module docstring). Node and element ids: base + 1 + row; the others: base + 1 + index.
 NODE_ID0 = 5_000_000
@@ -119,6 +121,14 @@ RUN_DEFAULTS = {
     "end_stop_strain": None,
     "end_stop_vdc": 20.0,
 }
+
+
+def foam_elform(region: str, foam_form: int) -> int:
+    """*SECTION_SOLID ELFORM of an area's foam: 2 for every area with ``foam_form`` 2; with 1, 2 for the
+    areas of pedcert_assumptions.toml [foam] sri_areas and 1 elsewhere."""
+    if foam_form == 2 or region in load_assumptions()["foam"]["sri_areas"]:
+        return 2
+    return 1
 
 
 def _rho_fitting_below(rho: float) -> float:
@@ -192,7 +202,8 @@ def vehicle_deck(
     # The mass budget (skeleton density) counts the elements the deck has: without the slivers.
     kept = mesh if not sliver.any() else _without_hexes(mesh, keep)
     mats = vehicle_materials(mesh.shape, kept)
-    opts = f"foam ELFORM {foam_form}, sliver ratio {sliver_ratio}, end-stop strain {end_stop_strain}"
+    sri = ", ".join(a for a in REGIONS if foam_elform(a, foam_form) == 2) or "none"
+    opts = f"foam ELFORM {foam_form} (2 in: {sri}), sliver ratio {sliver_ratio}, end-stop strain {end_stop_strain}"
     deck = Deck(
         title=f"pedcert generic vehicle {mesh.shape} (Klug 2018 appendix B), h = {mesh.element_size:g} mm, "
         f"{opts}, speed {speed:g} mm/ms"
@@ -235,7 +246,7 @@ def vehicle_deck(
                 t4=t,
             )
         else:
-            deck.add("SECTION_SOLID_TITLE", title=p.name, secid=pid, elform=foam_form)
+            deck.add("SECTION_SOLID_TITLE", title=p.name, secid=pid, elform=foam_elform(p.region, foam_form))
         deck.add_part(pid, p.name, secid=pid, mid=mids[p.material], hgid=0 if p.rigid else HOURGLASS_ID)
 
     skel = skeleton_pid(mesh)

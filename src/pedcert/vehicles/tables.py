@@ -365,6 +365,12 @@ def load_assumptions(path: Path | None = None) -> dict:
                 raise ValueError(f"{path}: [{section}] {k} is missing")
             if not float(data[section][k]) > 0.0:
                 raise ValueError(f"{path}: [{section}] {k} must be positive")
+    areas = data.get("foam", {}).get("sri_areas")
+    if not isinstance(areas, list) or not all(isinstance(a, str) for a in areas):
+        raise ValueError(f"{path}: [foam] sri_areas must be a list of area names")
+    unknown = sorted(set(areas) - set(REGIONS))
+    if unknown:
+        raise ValueError(f"{path}: [foam] sri_areas: unknown area(s) {', '.join(unknown)}; expected {', '.join(REGIONS)}")
     return data
 
 
