@@ -67,7 +67,8 @@ def main() -> None:
                 break
     print(
         f"machine: {platform.node()} {platform.machine()} {cpu}, {os.cpu_count()} cores; "
-        f"kernel build {kernel_build_info()}; threads {args.threads}; steps {args.steps}"
+        f"kernel build {kernel_build_info()}; threads {args.threads}; steps {args.steps}; "
+        f"load average {os.getloadavg()[0]:.2f}"
     )
     cost = {}
     for target in (2000, 20000):
@@ -80,7 +81,8 @@ def main() -> None:
         fz = h.channels["contact_C_fz"][-1]
         weight = with_c.point_mass.sum() * G
         print(
-            f"{nseg:6d} segments: {per * 1e6:8.1f} us/cycle contact ({tc:.2f} s with, {tb:.2f} s without); "
+            f"{nseg:6d} segments: {per * 1e6:8.1f} us/cycle contact, {per * 1e9 / nseg:6.0f} ns per segment-cycle "
+            f"({tc:.2f} s with, {tb:.2f} s without); "
             f"status {h.status}; normal force / weight at end {fz / weight:.4f}"
         )
     k = np.log(cost[20000] / cost[2000]) / np.log(10.0)
