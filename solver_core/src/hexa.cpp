@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "pedcert/foam.hpp"
+#include "pedcert/fu_chang.hpp"
 #include "pedcert/kernel.hpp"
 #include "pedcert/mass_scaling.hpp"
 
@@ -15,7 +16,7 @@ namespace pedcert {
 namespace {
 // Shear modulus that scales the hourglass stiffness; `tangent` is the foam's current modulus.
 double hourglass_shear_modulus(const MaterialModel& mm, int64_t mat, double tangent) {
-  if (mm.type[mat] == kMatFoam) return 0.5 * tangent;
+  if (mm.type[mat] == kMatFoam || mm.type[mat] == kMatFuChang) return 0.5 * tangent;
   const double full = constrained_modulus(mm, mat);  // lambda + 2 mu
   const double nu = mm.p(mat, kNu);
   return full * (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu));  // mu = (lambda + 2 mu)(1 - 2 nu)/(2 (1 - nu))
@@ -233,6 +234,9 @@ void hexa_init(const Model& m, State& s) {
   h.sig.assign(6 * nip, 0.0);
   h.hist.assign(nip, 0.0);
   h.grad0.assign(24 * nip, 0.0);
+  h.fc_stride = 0;
+  for (int64_t k = 0; k < mm.n; ++k) h.fc_stride = std::max(h.fc_stride, fu_chang_history_size(mm, k));
+  h.fc_hist.assign(h.fc_stride * nip, 0.0);
   h.vol0.assign(ne, 0.0);
   h.mass.assign(ne, 0.0);
   h.mass_added.assign(ne, 0.0);
@@ -261,7 +265,7 @@ void hexa_init(const Model& m, State& s) {
       if (s.node_body[nd] < 0) s.node_mass[nd] += h.mass[e] / 8.0;
     }
     h.modulus[e] = wave_modulus_solid(mm, mat);
-    if (mm.type[mat] == kMatFoam) {
+    if (mm.type[mat] == kMatFoam || mm.type[mat] == kMatFuChang) {
       double* g0 = &h.grad0[24 * h.ip_ptr[e]];
       if (mm.part_hexa_form[p] == 1) {
         for (int a = 0; a < 8; ++a)
@@ -336,6 +340,10 @@ void hexa_forces(const Model& m, State& s) {
         double F[9];
         deformation_gradient(x, &h.grad0[24 * ip0], F);
         modulus = foam_stress(mm, mat, F, sg, h.hist[ip0], &hg_modulus);
+      } else if (type == kMatFuChang) {
+        double F[9];
+        deformation_gradient(x, &h.grad0[24 * ip0], F);
+        modulus = fu_chang_stress(mm, mat, F, Lc, sg, &h.fc_hist[h.fc_stride * ip0], &hg_modulus);
       } else {
         jaumann(Lc, dt, sg);
         solid_update(mm, mat, de, sg, h.hist[ip0]);
@@ -429,6 +437,10 @@ void hexa_forces(const Model& m, State& s) {
           double F[9];
           deformation_gradient(x, &h.grad0[24 * (ip0 + g)], F);
           tangent = std::max(tangent, foam_stress(mm, mat, F, sg, h.hist[ip0 + g]));
+        } else if (type == kMatFuChang) {
+          double F[9];
+          deformation_gradient(x, &h.grad0[24 * (ip0 + g)], F);
+          tangent = std::max(tangent, fu_chang_stress(mm, mat, F, L, sg, &h.fc_hist[h.fc_stride * (ip0 + g)]));
         } else {
           double Lb[3][3];
           const double corr = (trc - (L[0][0] + L[1][1] + L[2][2])) / 3.0;
@@ -444,7 +456,7 @@ void hexa_forces(const Model& m, State& s) {
         dw += detj * contract(sm, de);
         add_stress_force(sg, Bg, detj, f);
       }
-      if (type == kMatFoam) modulus = tangent;
+      if (type == kMatFoam || type == kMatFuChang) modulus = tangent;
       h.dw_int[e] = dw;
     }
     // Bulk viscosity (LS-DYNA's artificial viscosity, theory manual "bulk viscosity"): a pressure

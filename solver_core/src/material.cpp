@@ -1,8 +1,10 @@
-// Material table, part sections, elastic and elastic-plastic updates (the foam is in foam.cpp).
+// Material table, part sections, elastic and elastic-plastic updates (the foams are in foam.cpp and
+// fu_chang.cpp).
 #include "pedcert/material.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "pedcert/state.hpp"
 
@@ -14,11 +16,59 @@ static void require(bool ok, const std::string& field, const std::string& what) 
   if (!ok) throw InputError("model field '" + field + "': " + what);
 }
 
+// One curve of the Fu Chang foam: points (strain, nominal stress) from (0, 0), strains increasing strictly
+// and below 1 where a segment starts, stresses not falling, the first segment rising.
+static void check_fc_curve(const MaterialModel& mm, int64_t a, int64_t n, const std::string& what) {
+  require(n >= 2, "material_curve_x", what + " needs at least 2 points");
+  require(mm.curve_x[a] == 0.0 && mm.curve_y[a] == 0.0, "material_curve_x", what + " must start at (0, 0)");
+  require(mm.curve_y[a + 1] > 0.0, "material_curve_y", what + ": the first segment must rise");
+  for (int64_t j = a + 1; j < a + n; ++j) {
+    require(mm.curve_x[j] > mm.curve_x[j - 1], "material_curve_x", what + ": strains must increase strictly");
+    require(mm.curve_y[j] >= mm.curve_y[j - 1], "material_curve_y", what + ": the stress must not fall");
+  }
+  require(mm.curve_x[a + n - 2] < 1.0, "material_curve_x", what + ": every segment must start below strain 1");
+}
+
+static void check_fu_chang(const MaterialModel& mm, int64_t i, const std::string& who) {
+  const std::string w = who + " (Fu Chang)";
+  require(mm.p(i, kE) > 0.0, "material_param", w + " needs a positive tension modulus E (column 1)");
+  require(mm.p(i, kTC) > 0.0, "material_param", w + " needs a positive tension cut-off TC (column 5)");
+  require(mm.p(i, kFcKcon) >= 0.0, "material_param", w + " needs KCON >= 0 (column 9)");
+  const double nu = mm.p(i, kFcUnload);
+  require(nu == 0.0 || (nu >= 2.0 && nu == std::floor(nu)), "material_param",
+          w + ": column 3 (unloading-curve points) must be 0 or an integer >= 2");
+  for (const auto& [k, name, top] : {std::tuple<int, const char*, double>{kFcLogLog, "interpolation (column 4)", 1.0},
+                                     {kFcRflag, "RFLAG (column 6)", 2.0},
+                                     {kFcSflag, "SFLAG (column 7)", 1.0},
+                                     {kFcSraf, "SRAF (column 8)", 1.0}}) {
+    const double v = mm.p(i, k);
+    require(v >= 0.0 && v <= top && v == std::floor(v), "material_param",
+            w + ": " + name + " must be an integer 0.." + std::to_string(static_cast<int>(top)));
+  }
+  const int64_t r0 = mm.table_ptr[i], nr = mm.table_ptr[i + 1] - r0;
+  require(nr >= 1, "material_table_ptr", w + " has no loading curve");
+  int64_t at = mm.curve_ptr[i];
+  if (nu > 0.0) check_fc_curve(mm, at, static_cast<int64_t>(nu), w + ": the unloading curve");
+  at += static_cast<int64_t>(nu);
+  for (int64_t k = 0; k < nr; ++k) {
+    const double r = mm.table_rate[r0 + k];
+    require(r >= 0.0, "material_table_rate", w + ": strain rates must be >= 0");
+    if (k > 0) require(r > mm.table_rate[r0 + k - 1], "material_table_rate", w + ": strain rates must increase");
+    if (mm.p(i, kFcLogLog) == 1.0 && nr > 1)
+      require(r > 0.0, "material_table_rate", w + ": log-log interpolation needs strain rates > 0");
+    check_fc_curve(mm, at, mm.table_npt[r0 + k], w + ": loading curve " + std::to_string(k + 1));
+    at += mm.table_npt[r0 + k];
+  }
+  require(at == mm.curve_ptr[i + 1], "material_table_npt",
+          w + ": the unloading and table points must fill the material's curve exactly");
+}
+
 static void check_material(const MaterialModel& mm, int64_t i) {
   const int64_t t = mm.type[i];
   const std::string who = mat_name(i);
-  require(t >= kMatNull && t <= kMatRigid, "material_type",
-          who + " has type " + std::to_string(t) + "; expected 0 null, 1 elastic, 2 plastic, 3 foam, 4 rigid");
+  require(t >= kMatNull && t <= kMatFuChang, "material_type",
+          who + " has type " + std::to_string(t) +
+              "; expected 0 null, 1 elastic, 2 plastic, 3 foam, 4 rigid, 5 Fu Chang foam");
   if (t == kMatRigid) return;
   require(mm.p(i, kRho) > 0.0, "material_param", who + " needs a positive density (column 0, kg/mm^3)");
   if (t == kMatElastic || t == kMatPlastic) {
@@ -55,6 +105,7 @@ static void check_material(const MaterialModel& mm, int64_t i) {
     require(shape >= 0.0, "material_param", who + " (foam) needs SHAPE >= 0 (column 4)");
     require(TC > 0.0, "material_param", who + " (foam) needs a positive tension cut-off TC (column 5)");
   }
+  if (t == kMatFuChang) check_fu_chang(mm, i, who);
 }
 
 void material_load(const FieldMap& f, Model& m) {
@@ -71,9 +122,23 @@ void material_load(const FieldMap& f, Model& m) {
     const int64_t nc = mm.curve_ptr.back();
     mm.curve_x = take_f64(f, "material_curve_x", {nc}, nc > 0);
     mm.curve_y = take_f64(f, "material_curve_y", {nc}, nc > 0);
+    mm.table_ptr = take_i64(f, "material_table_ptr", {mm.n + 1}, false);
+    if (mm.table_ptr.empty()) mm.table_ptr.assign(mm.n + 1, 0);
+    require(mm.table_ptr.front() == 0, "material_table_ptr", "must start at 0");
+    for (int64_t i = 0; i < mm.n; ++i) {
+      require(mm.table_ptr[i + 1] >= mm.table_ptr[i], "material_table_ptr", "must not decrease");
+      require(mm.type[i] == kMatFuChang || mm.table_ptr[i + 1] == mm.table_ptr[i], "material_table_ptr",
+              mat_name(i) + " is not a Fu Chang foam and takes no table rows");
+    }
+    const int64_t nt = mm.table_ptr.back();
+    mm.table_rate = take_f64(f, "material_table_rate", {nt}, nt > 0);
+    mm.table_npt = take_i64(f, "material_table_npt", {nt}, nt > 0);
+    for (int64_t k = 0; k < nt; ++k)
+      require(mm.table_npt[k] >= 2, "material_table_npt", "each table row needs a curve of at least 2 points");
     for (int64_t i = 0; i < mm.n; ++i) check_material(mm, i);
   } else {
-    for (const char* name : {"material_param", "material_curve_ptr", "material_curve_x", "material_curve_y"})
+    for (const char* name : {"material_param", "material_curve_ptr", "material_curve_x", "material_curve_y",
+                             "material_table_ptr", "material_table_rate", "material_table_npt"})
       require(!has_field(f, name), name, "given without 'material_type'");
   }
   mm.npart = field_rows(f, "part_material");
@@ -250,21 +315,31 @@ void shell_update(const MaterialModel& mm, int64_t mat, const double de[5], doub
 // E / (1 - nu) rather than E / (1 - nu^2). Both keep tssfac = 0.9 stable for nu > 0.
 // The foam's first slope (its tension and initial compression modulus).
 static double foam_first_slope(const MaterialModel& mm, int64_t mat) { return mm.curve_y[mm.curve_ptr[mat]]; }
+// The Fu Chang foam's: KCON when given, else the larger of E and the lowest-rate loading curve's first slope.
+static double fu_chang_modulus(const MaterialModel& mm, int64_t mat) {
+  if (mm.p(mat, kFcKcon) > 0.0) return std::max(mm.p(mat, kFcKcon), mm.p(mat, kE));
+  const int64_t a = mm.curve_ptr[mat] + static_cast<int64_t>(mm.p(mat, kFcUnload));
+  const double k = (mm.curve_y[a + 1] - mm.curve_y[a]) / (mm.curve_x[a + 1] - mm.curve_x[a]);
+  return std::max(mm.p(mat, kE), k);
+}
 
 double wave_modulus_solid(const MaterialModel& mm, int64_t mat) {
   if (mm.type[mat] == kMatFoam) return foam_first_slope(mm, mat);
+  if (mm.type[mat] == kMatFuChang) return fu_chang_modulus(mm, mat);
   if (mm.type[mat] == kMatNull) return 0.0;
   return mm.p(mat, kE) / (1.0 - 2.0 * mm.p(mat, kNu));
 }
 
 double wave_modulus_shell(const MaterialModel& mm, int64_t mat) {
   if (mm.type[mat] == kMatFoam) return foam_first_slope(mm, mat);
+  if (mm.type[mat] == kMatFuChang) return fu_chang_modulus(mm, mat);
   if (mm.type[mat] == kMatNull) return 0.0;
   return mm.p(mat, kE) / (1.0 - mm.p(mat, kNu));
 }
 
 double constrained_modulus(const MaterialModel& mm, int64_t mat) {
   if (mm.type[mat] == kMatFoam) return foam_first_slope(mm, mat);
+  if (mm.type[mat] == kMatFuChang) return fu_chang_modulus(mm, mat);
   if (mm.type[mat] == kMatNull) return 0.0;
   double lam, mu;
   lame(mm, mat, lam, mu);
@@ -272,7 +347,7 @@ double constrained_modulus(const MaterialModel& mm, int64_t mat) {
 }
 
 double plane_stress_modulus(const MaterialModel& mm, int64_t mat) {
-  if (mm.type[mat] == kMatNull || mm.type[mat] == kMatFoam) return 0.0;
+  if (mm.type[mat] == kMatNull || mm.type[mat] == kMatFoam || mm.type[mat] == kMatFuChang) return 0.0;
   const double E = mm.p(mat, kE), nu = mm.p(mat, kNu);
   return E / (1.0 - nu * nu);
 }

@@ -56,12 +56,10 @@ def test_two_card_solid_truncated(tmp_path):
         read_deck(_deck(tmp_path, NODES + PARTS + "*ELEMENT_SOLID\n       1       1\n"))
 
 
-def test_fu_chang_subset(tmp_path):
-    bad = PARTS.replace(
-        "       0.0       0.0       0.0       0.0         0       0.0       0.0      0.95",
-        "       0.0       1.0       0.0       0.0         0       0.0       0.0      0.95",
-    )
-    with pytest.raises(DeckError, match=r"\*MAT_FU_CHANG_FOAM: SFLAG and RFLAG must be 0"):
+def test_fu_chang_needs_its_table(tmp_path):
+    """The analytic form (TBID blank) is not read; the table form is (tests/unit/test_solve_fu_chang.py)."""
+    bad = PARTS.replace("       0.1         1\n", "       0.1         0\n")
+    with pytest.raises(DeckError, match=r"d\.k:17: \*MAT_FU_CHANG_FOAM: TBID is blank: only the tabulated"):
         read_deck(_deck(tmp_path, NODES + bad))
 
 

@@ -5,7 +5,7 @@
 //          element mean: B-bar) for the hypoelastic materials; the foam, which has no Poisson
 //          coupling and so nothing to lock, is integrated fully at the 2x2x2 points. No hourglass.
 // Elastic and plastic stresses are updated hypoelastically with the Jaumann rate; the foam is
-// total-Lagrangian (stress from F, foam.hpp). Rigid-material parts are skipped; null parts carry mass.
+// total-Lagrangian (stress from F, foam.hpp), and so is the Fu Chang foam (fu_chang.hpp). Rigid-material parts are skipped; null parts carry mass.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -29,7 +29,9 @@ struct HexaState {
   std::vector<int64_t> ip_ptr;     // (ne+1,) offsets of the element's integration points
   std::vector<double> sig;         // (nip, 6) GPa, Cauchy stress per integration point
   std::vector<double> hist;        // (nip,) effective plastic strain, or the foam's Wmax (GPa)
-  std::vector<double> grad0;       // (nip, 8, 3) 1/mm, reference shape-function gradients (foam only)
+  std::vector<double> grad0;       // (nip, 8, 3) 1/mm, reference shape-function gradients (the foams only)
+  int64_t fc_stride = 0;           // history doubles per integration point of the Fu Chang foam (0: none)
+  std::vector<double> fc_hist;     // (nip, fc_stride) Fu Chang history (fu_chang.hpp)
   std::vector<double> vol0;        // (ne,) mm^3
   std::vector<double> mass;        // (ne,) kg, physical
   std::vector<double> mass_added;  // (ne,) kg, added by mass scaling

@@ -1,6 +1,7 @@
 // Material table, part sections and the constitutive updates of the element stages:
 // linear elastic, isotropic elastic-plastic with piecewise-linear hardening (like
-// *MAT_PIECEWISE_LINEAR_PLASTICITY), low-density crushable foam (foam.hpp), null, rigid.
+// *MAT_PIECEWISE_LINEAR_PLASTICITY), low-density crushable foam (foam.hpp), the Fu Chang foam with
+// loading curves by strain rate (fu_chang.hpp), null, rigid.
 // Parts carry one material and the section data the element stages need.
 #pragma once
 #include <cstdint>
@@ -16,7 +17,14 @@ struct State;
 
 // material_type codes. Rigid parts are skipped by the element stages (the rigid stage owns
 // their mass); null parts carry mass but no stiffness.
-enum MaterialType : int64_t { kMatNull = 0, kMatElastic = 1, kMatPlastic = 2, kMatFoam = 3, kMatRigid = 4 };
+enum MaterialType : int64_t {
+  kMatNull = 0,
+  kMatElastic = 1,
+  kMatPlastic = 2,
+  kMatFoam = 3,
+  kMatRigid = 4,
+  kMatFuChang = 5
+};
 
 // Columns of material_param (nm, kMatParams). Unused columns are ignored.
 enum MaterialParam : int {
@@ -26,7 +34,14 @@ enum MaterialParam : int {
   // Foam (*MAT_LOW_DENSITY_FOAM, foam.hpp); its loading curve is the material's curve (see curve_x/y).
   kHU = 3,     // foam: hysteretic unloading factor HU, [0, 1] (1: no dissipation)
   kShape = 4,  // foam: unloading shape factor SHAPE, >= 0
-  kTC = 5,     // GPa, foam: tension cut-off stress TC, > 0 (LS-DYNA default 1e20)
+  kTC = 5,     // GPa, foam and Fu Chang: tension cut-off stress TC, > 0 (LS-DYNA default 1e20)
+  // Fu Chang foam (*MAT_FU_CHANG_FOAM, fu_chang.hpp); kE is its tension modulus, kTC its cut-off.
+  kFcUnload = 3,  // Fu Chang: points of the unloading curve at the start of the material's curve (0: none)
+  kFcLogLog = 4,  // Fu Chang: 1 = log-log interpolation between the table's rates, 0 = linear
+  kFcRflag = 6,   // Fu Chang: strain rate measure RFLAG (0 first principal, 1 each principal, 2 volumetric)
+  kFcSflag = 7,   // Fu Chang: SFLAG (0 true strain rate, 1 engineering strain rate)
+  kFcSraf = 8,    // Fu Chang: SRAF (0 running average over about 12 steps, 1 mean of the last 12 values)
+  kFcKcon = 9,    // GPa, Fu Chang: KCON, the modulus of the stable step and the hourglass (0: from the curves)
   kMatParams = 10
 };
 
@@ -40,8 +55,15 @@ struct MaterialModel {
   // curve_y GPa, the slope of the nominal stress from knot j to knot j + 1 (the last one continues
   // beyond the last knot). Slopes, not stresses: the knot stresses are summed from them the one way
   // (foam.cpp), so a curve read from a deck gives the stresses the three-slope law gave (issue 21).
+  // Fu Chang: the unloading curve's p(kFcUnload) points, then the loading table's curves row by row
+  // (table_npt points each); curve_x nominal compressive strain from 0, curve_y GPa, nominal stress.
   std::vector<double> curve_x;     // (nc,)
   std::vector<double> curve_y;     // (nc,)
+  // Loading tables (Fu Chang): rows table_ptr[m] .. table_ptr[m + 1] of material m, strain rate
+  // ascending (1/ms) and the number of points of each row's curve. Other materials have no rows.
+  std::vector<int64_t> table_ptr;   // (nm+1,)
+  std::vector<double> table_rate;   // (nt,)
+  std::vector<int64_t> table_npt;   // (nt,)
   // Parts.
   int64_t npart = 0;
   std::vector<int64_t> part_material;  // (np,) material row
@@ -108,7 +130,8 @@ void shell_update(const MaterialModel& mm, int64_t mat, const double de[5], doub
 // yield surface, H the yield curve's slope at ep): what the hourglass control of a plastic shell follows.
 double shell_point_tangent_ratio(const MaterialModel& mm, int64_t mat, const double sig[5], double ep);
 
-// Modulus for the CFL wave speed (GPa): solids 3K, shells E / (1 - nu); foam: its first slope (material.cpp).
+// Modulus for the CFL wave speed (GPa): solids 3K, shells E / (1 - nu); foam: its first slope; Fu Chang:
+// KCON, or the larger of E and its lowest-rate loading curve's first slope (material.cpp).
 double wave_modulus_solid(const MaterialModel& mm, int64_t mat);
 double wave_modulus_shell(const MaterialModel& mm, int64_t mat);
 // Moduli that scale the hourglass stiffness: lambda + 2 mu (solids), E / (1 - nu^2) (shells).

@@ -162,6 +162,8 @@ def check_deck(d: Deck, reader=None) -> None:
                 pool = d.node_id
             elif kind == "elem":
                 pool = d.shell_id
+            elif kind == "table":  # a table field may also name a curve (one row)
+                pool = np.array(sorted(set(d.curves) | set(d.tables)), np.int64)
             else:
                 pool = np.array(sorted(known[kind]), np.int64)
             ok[sel] = np.isin(ids[sel], pool)
@@ -177,8 +179,18 @@ def check_deck(d: Deck, reader=None) -> None:
                 "hg": "hourglass",
                 "elem": "shell",
                 "coord": "coordinate system",
+                "table": "table or curve",
             }.get(kind, kind)
             raise DeckError(f"{fname.upper()} refers to {label} {v}, which is not defined", f, ln, kw)
+    for tid, t in d.tables.items():
+        if tid in d.curves:
+            c = d.curves[tid]
+            raise DeckError(
+                f"table {tid} has the id of curve {tid} ({c.file}:{c.line}); tables and curves share ids",
+                t.file,
+                t.line,
+                "DEFINE_TABLE",
+            )
     check_coordinate_systems(d)
     for s in d.psets.values():
         miss = [int(i) for i in s.ids if i not in d.parts]

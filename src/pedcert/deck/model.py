@@ -153,6 +153,7 @@ class Deck:
     materials: dict[int, Record] = field(default_factory=dict)
     hourglass: dict[int, Record] = field(default_factory=dict)
     curves: dict[int, Curve] = field(default_factory=dict)
+    tables: dict[int, Record] = field(default_factory=dict)  # *DEFINE_TABLE: rows (value, lcid)
     nsets: dict[int, IdSet] = field(default_factory=dict)
     psets: dict[int, IdSet] = field(default_factory=dict)
     ssets: dict[int, IdSet] = field(default_factory=dict)

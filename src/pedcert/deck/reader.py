@@ -149,6 +149,9 @@ class Reader(BulkReader):
         self.curve_uses: list[tuple] = []  # (lcid, xdim, ydim, file, line, keyword)
         self.where: dict[tuple[str, int], tuple[str, int]] = {}  # (store, id) -> (file, line)
         self.scaled_files: set[str] = set()  # files read with unit factors
+        # a *DEFINE_TABLE whose rows give no LCID: (record, rows still without a curve); the next
+        # *DEFINE_CURVEs are its curves, in order (LS-DYNA's older table form)
+        self.pending_table: tuple | None = None
 
     # ------------------------------------------------------------------ files
     def read(self, path) -> Deck:
@@ -156,6 +159,7 @@ class Reader(BulkReader):
         self.root = path.resolve().parent
         self.n_reads = 0
         self._read_file(path, Context(str(path)), master=True)
+        self._table_complete(None)
         self._finish()
         return self.deck
 
@@ -208,8 +212,23 @@ class Reader(BulkReader):
     def _ignored(self, name: str) -> bool:
         return any(name == i or name.startswith(i + "_") for i in self.ignore)
 
+    def _table_complete(self, blk: Block | None) -> None:
+        """Refuse a keyword (or the end of the deck) while a table still waits for its curves."""
+        if self.pending_table is None:
+            return
+        rec, missing = self.pending_table
+        raise DeckError(
+            f"table {rec.values['tbid']}: its rows give no LCID, so the next {len(missing)} keyword(s) must "
+            f"be its *DEFINE_CURVEs" + (f", found *{blk.keyword}" if blk is not None else ", found the end"),
+            rec.file,
+            rec.line,
+            "DEFINE_TABLE",
+        )
+
     def _block(self, blk: Block, ctx: Context, path: Path) -> None:
         name = blk.keyword
+        if name not in ("DEFINE_CURVE", "DEFINE_CURVE_TITLE"):
+            self._table_complete(blk)
         counts = self.deck.keyword_counts
         counts[name] = counts.get(name, 0) + 1
         if self._ignored(name):
@@ -372,7 +391,15 @@ class Reader(BulkReader):
                             continue
                     is_id = kind.startswith("id:")
                     kind = kind[3:] if is_id else kind
-                    if v > 0:
+                    if kind == "table" and v < 0:  # a negative table id is an option (MAT_083: unloading)
+                        v = -(-v + ctx.offset("curve"))
+                        vals[f.name] = v
+                        self.refs.append((kind, -v, blk.file, line, kw, f.name))
+                    elif kind == "table" and v > 0:
+                        v = v + ctx.offset("curve")
+                        vals[f.name] = v
+                        self.refs.append((kind, v, blk.file, line, kw, f.name))
+                    elif v > 0:
                         v = v + ctx.offset(kind)
                         vals[f.name] = v
                         if not is_id:
@@ -461,6 +488,22 @@ class Reader(BulkReader):
                 ctx.units,
             )
             d.curves[c.lcid] = c
+            if self.pending_table is not None:
+                rec, missing = self.pending_table
+                rec.rows[missing.pop(0)]["lcid"] = c.lcid
+                self.curve_uses.append((c.lcid, "1", "P", rec.file, rec.line, rec.keyword))
+                if not missing:
+                    self.pending_table = None
+        elif store == "tables":
+            if not rows:
+                raise self._err(blk, f"table {vals['tbid']} has no rows (VALUE, LCID)", line)
+            rec = Record(kw, vals, rows, title, blk.file, line)
+            d.tables[vals["tbid"]] = rec
+            missing = [i for i, r in enumerate(rows) if r["lcid"] == 0]
+            if missing and len(missing) != len(rows):
+                raise self._err(blk, f"table {vals['tbid']}: give LCID on every row or on none", line)
+            if missing:
+                self.pending_table = (rec, missing)
         elif store in ("nsets", "psets", "esets"):
             ids = [r[f"id{i}"] for r in rows for i in range(1, 9)]
             ids = np.array([i for i in ids if i != 0], np.int64)

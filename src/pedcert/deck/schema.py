@@ -267,22 +267,26 @@ SPECS["MAT_LOW_DENSITY_FOAM"] = _mat(
 
 
 def _fu_chang_check(v):
-    if v.get("tbid", 0) <= 0:
-        return "TBID must reference a *DEFINE_CURVE (stress vs strain); tables/rate forms unsupported"
-    if v.get("sflag", 0.0) not in (0.0,) or v.get("rflag", 0.0) not in (0.0,):
-        return "SFLAG and RFLAG must be 0 (the rate-independent subset pedcert honours)"
+    if v.get("tbid", 0) == 0:
+        return "TBID is blank: only the tabulated form (a *DEFINE_TABLE or *DEFINE_CURVE) is supported"
     return None
 
 
-SPECS["MAT_FU_CHANG_FOAM"] = _mat(
-    [
-        card("mid:i@id:mat ro:f~RHO e:f~P kcon:f~P tc:f=1e20~P fail:f damp:f tbid:i@curve~1/P"),
-        card("bvflag:f sflag:f rflag:f tflag:f pvid:i@curve~1/P sraf:f ref:f hu:f"),
-        card("d0:f n0:f n1:f n2:f n3:f c0:f c1:f c2:f", optional=True),
-        card("c3:f c4:f c5:f aij:f sij:f minr:f maxr:f shape:f", optional=True),
-    ],
-    check=_fu_chang_check,
-)
+# *MAT_FU_CHANG_FOAM (MAT_083), the card as LS-DYNA R11-R14 define it (field order cross-checked with the
+# ansys/pydyna keyword classes MatFuChangFoam/MatFuChangFoamLogLogInterpolation and OpenRadioss's
+# hm_cfg_files Keyword971_R11.1/MAT/mat_083.cfg). TBID < 0 marks the table's lowest-rate curve as the
+# unloading curve (OpenRadioss's cfg: a flagged TBID, "unloading curve option"; d3view, "Unloading
+# behavior in MAT_083", 2007). Card 4 field 4 is called ED in older manuals (OpenRadioss's cfg), KCON in
+# newer ones: the modulus of the sound speed. _LOG_LOG_INTERPOLATION is the same card.
+_FU_CHANG = [
+    card("mid:i@id:mat ro:f~RHO e:f~P kcon:f~P tc:f=1e20~P fail:f damp:f tbid:i@table"),
+    card("bvflag:f sflag:f rflag:f tflag:f pvid:i@curve~1/P sraf:f ref:f hu:f"),
+    card("d0:f n0:f n1:f n2:f n3:f c0:f c1:f c2:f", optional=True),
+    card("c3:f c4:f c5:f aij:f sij:f minr:f~W maxr:f~W shape:f", optional=True),
+    card("expon:f=1 riuld:f", optional=True),
+]
+SPECS["MAT_FU_CHANG_FOAM"] = _mat(_FU_CHANG, check=_fu_chang_check)
+SPECS["MAT_FU_CHANG_FOAM_LOG_LOG_INTERPOLATION"] = _mat(_FU_CHANG, check=_fu_chang_check)
 SPECS["MAT_SPRING_ELASTIC"] = _mat([card("mid:i@id:mat k:f~K")], repeat=True)
 SPECS["MAT_DAMPER_VISCOUS"] = _mat([card("mid:i@id:mat dc:f~C")], repeat=True)
 SPECS["MAT_SPRING_NONLINEAR_ELASTIC"] = _mat(
@@ -477,6 +481,17 @@ SPECS["DEFINE_CURVE"] = _spec(
     id_field="lcid",
     id_kind="curve",
     check=_curve_check,
+)
+# *DEFINE_TABLE: VALUE (here a strain rate, the only use the kernel reads: *MAT_FU_CHANG_FOAM) and the
+# LCID of its curve per row; rows without LCID (the older form) take the *DEFINE_CURVEs that follow the
+# table, in order. Table and curve ids share one namespace (LS-DYNA).
+SPECS["DEFINE_TABLE"] = _spec(
+    [card("tbid:i@id:curve sfa:f=1! offa:f~W")],
+    "tables",
+    rows=card("value:f20~W lcid:i20@curve~1/P"),
+    options={"TITLE"},
+    id_field="tbid",
+    id_kind="curve",
 )
 SPECS["DATABASE_HISTORY_NODE_ID"] = _spec(
     [card("id:i@node heading:s70")],

@@ -167,7 +167,7 @@ def deck_text(deck: Deck, long: bool | None = None) -> str:
             for c in PART_INERTIA_CARDS:
                 _card(lines, c, p.inertia)
         lines.emit(out)
-    for store in ("sections", "materials", "hourglass"):
+    for store in ("sections", "materials", "hourglass", "tables"):
         for rec in getattr(d, store).values():
             _record(out, rec, long)
     for c in d.curves.values():

@@ -1,9 +1,10 @@
 """Materials and parts: the kernel's material table and part sections.
 
-Units mm-ms-kg: density kg/mm^3, moduli and stresses GPa. Material kinds mirror the kernel's
-``material_type`` codes (0 null, 1 elastic, 2 plastic, 3 foam, 4 rigid); each dataclass fills
-one row of ``material_param (nm, 10)``; yield curves and foam loading curves go to
-``material_curve_ptr/x/y`` (CSR).
+Units mm-ms-kg: density kg/mm^3, moduli and stresses GPa, strain rates 1/ms. Material kinds mirror
+the kernel's ``material_type`` codes (0 null, 1 elastic, 2 plastic, 3 foam, 4 rigid, 5 Fu Chang
+foam); each dataclass fills one row of ``material_param (nm, 10)``; yield curves and foam loading
+curves go to ``material_curve_ptr/x/y`` (CSR), the Fu Chang foam's table rows to
+``material_table_ptr/rate/npt``.
 """
 
 from __future__ import annotations
@@ -123,6 +124,82 @@ class Foam:
 
 
 @dataclass(frozen=True)
+class FuChang:
+    """Fu Chang foam, *MAT_FU_CHANG_FOAM (MAT_083) in its tabulated form (solver_core/.../fu_chang.hpp).
+
+    ``table``: ((strain rate 1/ms, ((strain, nominal stress GPa), ...)), ...), rates increasing, each
+    loading curve from (0, 0); ``unloading``: the one unloading curve (TBID < 0: the table's
+    lowest-rate curve) or ``None`` (unloading along the lowest-rate loading curve). Loading at a rate
+    between two rows interpolates linearly, or ``log_log`` (ln stress linear in ln rate). Below the
+    largest strain reached in a principal direction the stress is the unloading curve scaled to meet
+    the loading stress there. ``e``: tension modulus, ``tc`` tension cut-off; ``rflag``, ``sflag``,
+    ``sraf``: the strain rate measure and its filter (LS-DYNA's fields); ``kcon`` > 0 replaces the
+    curves' slopes in the stable step's floor and the hourglass stiffness.
+    """
+
+    rho: float
+    e: float
+    table: tuple[tuple[float, tuple[tuple[float, float], ...]], ...]
+    unloading: tuple[tuple[float, float], ...] | None = None
+    log_log: bool = False
+    tc: float = 1.0e20
+    rflag: int = 0
+    sflag: int = 0
+    sraf: int = 0
+    kcon: float = 0.0
+    code = 5
+
+    def row(self) -> np.ndarray:
+        r = np.zeros(N_PARAM)
+        r[0], r[1] = self.rho, self.e
+        r[3] = len(self.unloading) if self.unloading else 0
+        r[4] = float(self.log_log)
+        r[5] = self.tc
+        r[6:10] = (self.rflag, self.sflag, self.sraf, self.kcon)
+        return r
+
+    def kernel_curve(self) -> tuple[tuple[float, float], ...]:
+        """The unloading curve's points, then each table row's, for ``material_curve_x/y``."""
+        pts = list(self.unloading or ())
+        for _, c in self.table:
+            pts.extend(c)
+        return tuple(pts)
+
+    def loading(self, strain, rate: float) -> np.ndarray:
+        """Loading nominal stress (GPa) at compressive nominal strain and a strain rate (1/ms), the
+        kernel's interpolation (fu_chang.hpp) in numpy."""
+        e = np.asarray(strain, float)
+        rates = np.array([r for r, _ in self.table])
+        curves = [_polyline(c, e) for _, c in self.table]
+        if len(rates) == 1 or rate <= rates[0]:
+            return curves[0]
+        if rate >= rates[-1]:
+            return curves[-1]
+        k = int(np.searchsorted(rates, rate, side="left")) - 1
+        s0, s1 = curves[k], curves[k + 1]
+        if self.log_log:
+            t = np.log(rate / rates[k]) / np.log(rates[k + 1] / rates[k])
+            with np.errstate(divide="ignore"):
+                return np.where((s0 > 0) & (s1 > 0), s0 ** (1 - t) * s1**t, 0.0)
+        t = (rate - rates[k]) / (rates[k + 1] - rates[k])
+        return (1 - t) * s0 + t * s1
+
+    def unloading_stress(self, strain, strain_max: float, stress_max: float) -> np.ndarray:
+        """Stress below the largest strain ``strain_max`` (where the loading stress was ``stress_max``)."""
+        if not self.unloading:
+            return self.loading(strain, 0.0)
+        return _polyline(self.unloading, strain) * stress_max / _polyline(self.unloading, strain_max)
+
+
+def _polyline(points, e) -> np.ndarray:
+    """A curve's value (beyond its last point its last slope continues)."""
+    x, y = np.asarray(points, float).T
+    e = np.asarray(e, float)
+    j = np.clip(np.searchsorted(x, e, side="left") - 1, 0, len(x) - 2)
+    return y[j] + (y[j + 1] - y[j]) / (x[j + 1] - x[j]) * (e - x[j])
+
+
+@dataclass(frozen=True)
 class Rigid:
     """Rigid material: the element stages skip such parts; the rigid stage owns their mass."""
 
@@ -135,7 +212,7 @@ class Rigid:
         return r
 
 
-Material = Null | Elastic | Plastic | Foam | Rigid
+Material = Null | Elastic | Plastic | Foam | FuChang | Rigid
 
 
 @dataclass(frozen=True)
@@ -169,12 +246,25 @@ class MaterialTable:
             if not 0 <= p.material < nm:
                 raise ValueError(f"part {k}: material {p.material} is not in the table of {nm} materials")
         ptr, xs, ys = [0], [], []
+        tptr, rates, npts = [0], [], []
         for m in self.materials:
-            if isinstance(m, Plastic | Foam):
+            if isinstance(m, Plastic | Foam | FuChang):
                 for x, y in m.curve if isinstance(m, Plastic) else m.kernel_curve():
                     xs.append(x)
                     ys.append(y)
+            if isinstance(m, FuChang):
+                for r, c in m.table:
+                    rates.append(r)
+                    npts.append(len(c))
             ptr.append(len(xs))
+            tptr.append(len(rates))
+        table = {}
+        if rates:
+            table = {
+                "material_table_ptr": np.array(tptr, dtype=np.int64),
+                "material_table_rate": np.array(rates, dtype=np.float64),
+                "material_table_npt": np.array(npts, dtype=np.int64),
+            }
         return {
             "material_type": np.array([m.code for m in self.materials], dtype=np.int64),
             "material_param": np.array([m.row() for m in self.materials], dtype=np.float64).reshape(
@@ -183,6 +273,7 @@ class MaterialTable:
             "material_curve_ptr": np.array(ptr, dtype=np.int64),
             "material_curve_x": np.array(xs, dtype=np.float64),
             "material_curve_y": np.array(ys, dtype=np.float64),
+            **table,
             "part_material": np.array([p.material for p in self.parts], dtype=np.int64),
             "part_hourglass_coef": np.array([p.hourglass_coef for p in self.parts], dtype=np.float64),
             "part_shell_nip": np.array([p.shell_nip for p in self.parts], dtype=np.int64),

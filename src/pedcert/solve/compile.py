@@ -227,6 +227,12 @@ class _Compiler:
             if has_shell:
                 raise err(mat, f"part {pid}: *MAT_LOW_DENSITY_FOAM needs solid elements")
             return self.low_density_foam(mat, rho)
+        if name.startswith("MAT_FU_CHANG_FOAM"):
+            from pedcert.solve.fu_chang import fu_chang_foam
+
+            if has_shell:
+                raise err(mat, f"part {pid}: *MAT_FU_CHANG_FOAM needs solid elements")
+            return fu_chang_foam(self.deck, mat, rho)
         if name == "MAT_NULL":  # mass, no stiffness (e.g. a skin shell that carries a contact surface)
             require_default(mat, {"pc": 0.0, "mu": 0.0})
             return Null(rho=rho)
@@ -242,7 +248,8 @@ class _Compiler:
         raise err(
             mat,
             f"{name} is not supported by the kernel; supported: *MAT_ELASTIC, "
-            "*MAT_PIECEWISE_LINEAR_PLASTICITY, *MAT_LOW_DENSITY_FOAM, *MAT_RIGID, *MAT_SPRING_*",
+            "*MAT_PIECEWISE_LINEAR_PLASTICITY, *MAT_LOW_DENSITY_FOAM, *MAT_FU_CHANG_FOAM, *MAT_RIGID, "
+            "*MAT_SPRING_*",
         )
 
     def low_density_foam(self, mat: Record, rho: float) -> Foam:
@@ -254,7 +261,12 @@ class _Compiler:
         Tension follows the curve's first slope (E is the contact stiffness, as KCON when given)."""
         require_default(mat, {"fail": 0.0}, "FAIL = 1 (tensile stress reset to zero) is not modelled")
         require_default(mat, {"beta": 0.0, "beta1": 0.0}, "the decay constants of the viscoelastic unloading")
-        require_default(mat, {"damp": 0.0}, "the viscous damping term of the foam")
+        require_default(
+            mat,
+            {"damp": 0.0},
+            "the viscous damping term of the foam: the keyword manual gives only its range (0.05-0.50), "
+            "not the damping law, so the kernel cannot reproduce it",
+        )
         require_default(
             mat, {"bvflag": 0.0}, "the bulk viscosity is *CONTROL_BULK_VISCOSITY's, on every solid"
         )

@@ -442,6 +442,11 @@ class _Setup:
     def bulk_modulus(self, pid: int, rec) -> float:
         mat = self.deck.materials[self.deck.parts[pid].mid]
         e, nu = float(mat.get("e", 0.0)), float(mat.get("pr", 0.0))
+        if material_name(mat.keyword).startswith("MAT_FU_CHANG_FOAM"):
+            # No lateral coupling; KCON (ED in older manuals), when given, sets the sound speed.
+            nu = 0.0
+            if float(mat.get("kcon", 0.0)) > 0.0:
+                e = float(mat["kcon"])
         if material_name(mat.keyword) == "MAT_LOW_DENSITY_FOAM":
             # No lateral coupling; KCON, when given, is the foam's contact stiffness (LS-DYNA MAT_057).
             # Without it LS-DYNA takes the curve's largest slope, the kernel E (a reading difference).
