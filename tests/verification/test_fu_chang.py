@@ -204,3 +204,16 @@ def test_thesis_form_hourglass_work_never_negative_and_energy_balances(form):
         assert e_hg.max() > 1e-5 * e0
     assert e_hg.min() >= -1e-9 * e0, f"hourglass energy {e_hg.min():.3e} J"
     assert np.abs(h.channels["energy_total"] - e0).max() / e0 < 5e-3
+
+
+@pytest.mark.parametrize(
+    ("mat", "needle"),
+    [
+        (FuChang(rho=7e-8, e=2e-3, table=((1.0, LOAD), (1e-3, FAST))), "strain rates must increase"),
+        (FuChang(rho=7e-8, e=2e-3, table=((1e-3, ((0.0, 0.0), (0.5, 0.0))),)), "the first segment must rise"),
+        (FuChang(rho=7e-8, e=0.0, table=((1e-3, LOAD),)), "needs a positive tension modulus E"),
+    ],
+)
+def test_the_kernel_refuses_a_table_it_cannot_run(mat, needle):
+    with pytest.raises(ValueError, match=r"material 0 \(Fu Chang\).*" + needle):
+        _cube(mat, -1.0, 1.0, 0.1)
