@@ -1,9 +1,11 @@
 // Fu Chang foam (fu_chang.hpp): table of loading curves by strain rate, one optional unloading curve.
 #include "pedcert/fu_chang.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+
+#include "pedcert/elementary.hpp"
+#include "pedcert/sym3.hpp"
 
 namespace pedcert {
 
@@ -63,8 +65,8 @@ double fu_chang_loading(const MaterialModel& mm, int64_t mat, double e, double r
   double d0, d1;
   const double s0 = row(k, &d0), s1 = row(k + 1, &d1);
   if (mm.p(mat, kFcLogLog) == 1.0 && s0 > 0.0 && s1 > 0.0) {
-    const double t = std::log(r / rate[k]) / std::log(rate[k + 1] / rate[k]);
-    const double s = std::pow(s0, 1.0 - t) * std::pow(s1, t);
+    const double t = em::log(r / rate[k]) / em::log(rate[k + 1] / rate[k]);
+    const double s = em::pow(s0, 1.0 - t) * em::pow(s1, t);
     *slope = s * ((1.0 - t) * d0 / s0 + t * d1 / s1);
     return s;
   }
@@ -79,17 +81,18 @@ double fu_chang_loading(const MaterialModel& mm, int64_t mat, double e, double r
 
 double fu_chang_stress(const MaterialModel& mm, int64_t mat, const double F[9], const double L[3][3],
                        double sig[6], double* hist, double* loading_slope) {
-  using Eigen::Matrix3d;
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Fm(F);
-  const double J = Fm.determinant();
-  const Matrix3d b = Fm * Fm.transpose();
-  Eigen::SelfAdjointEigenSolver<Matrix3d> eig;
-  eig.computeDirect(b);  // ascending: column 0 is the most compressed direction
-  const Eigen::Vector3d lam2 = eig.eigenvalues();
-  const Matrix3d& n = eig.eigenvectors();
-  Matrix3d D;
+  const double J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
+                   F[2] * (F[3] * F[7] - F[4] * F[6]);
+  const int bi[6] = {0, 1, 2, 0, 1, 2}, bj[6] = {0, 1, 2, 1, 2, 0};
+  double b[6];  // b = F F^T: b00, b11, b22, b01, b12, b20
+  for (int k = 0; k < 6; ++k)
+    b[k] = F[3 * bi[k]] * F[3 * bj[k]] + F[3 * bi[k] + 1] * F[3 * bj[k] + 1] + F[3 * bi[k] + 2] * F[3 * bj[k] + 2];
+  // ascending: column 0 is the most compressed direction (the kernel's own closed form, sym3.hpp)
+  double lam2[3], n[3][3];
+  sym3_eigen_ascending(b, lam2, n);
+  double D[3][3];
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) D(i, j) = 0.5 * (L[i][j] + L[j][i]);
+    for (int j = 0; j < 3; ++j) D[i][j] = 0.5 * (L[i][j] + L[j][i]);
   const double E = mm.p(mat, kE), TC = mm.p(mat, kTC), kcon = mm.p(mat, kFcKcon);
   const int rflag = static_cast<int>(mm.p(mat, kFcRflag)), sflag = static_cast<int>(mm.p(mat, kFcSflag));
   const int sraf = static_cast<int>(mm.p(mat, kFcSraf));
@@ -99,7 +102,8 @@ double fu_chang_stress(const MaterialModel& mm, int64_t mat, const double F[9], 
   double lam[3], rate[3];
   for (int i = 0; i < 3; ++i) {
     lam[i] = std::sqrt(std::max(lam2[i], 0.0));
-    const double d = n.col(i).dot(D * n.col(i));  // = dlambda_i/dt / lambda_i
+    double d = 0.0;  // n_i . D n_i = dlambda_i/dt / lambda_i
+    for (int r = 0; r < 3; ++r) d += n[r][i] * (D[r][0] * n[0][i] + D[r][1] * n[1][i] + D[r][2] * n[2][i]);
     rate[i] = sflag == 1 ? -lam[i] * d : -d;
   }
   // The rate the table is read at, per direction.
@@ -107,7 +111,7 @@ double fu_chang_stress(const MaterialModel& mm, int64_t mat, const double F[9], 
   if (rflag == 1) {
     for (int i = 0; i < 3; ++i) r[i] = filter_rate(hist, sraf, i, rate[i]);
   } else {
-    const double tr = D.trace();
+    const double tr = D[0][0] + D[1][1] + D[2][2];
     const double v = rflag == 2 ? (sflag == 1 ? -J * tr : -tr) : rate[0];
     r[0] = r[1] = r[2] = filter_rate(hist, sraf, 0, v);
   }
@@ -144,14 +148,10 @@ double fu_chang_stress(const MaterialModel& mm, int64_t mat, const double F[9], 
     if (kcon <= 0.0) loading = std::max(loading, kl);
     Tn[i] = -s;
   }
-  Matrix3d sg = Matrix3d::Zero();
-  for (int i = 0; i < 3; ++i) sg += (lam[i] * Tn[i] / J) * n.col(i) * n.col(i).transpose();
-  sig[0] = sg(0, 0);
-  sig[1] = sg(1, 1);
-  sig[2] = sg(2, 2);
-  sig[3] = sg(0, 1);
-  sig[4] = sg(1, 2);
-  sig[5] = sg(2, 0);
+  double sp[3];
+  for (int i = 0; i < 3; ++i) sp[i] = lam[i] * Tn[i] / J;
+  for (int k = 0; k < 6; ++k)
+    sig[k] = sp[0] * n[bi[k]][0] * n[bj[k]][0] + sp[1] * n[bi[k]][1] * n[bj[k]][1] + sp[2] * n[bi[k]][2] * n[bj[k]][2];
   if (loading_slope) *loading_slope = loading;
   return tangent;
 }

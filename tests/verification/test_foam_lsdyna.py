@@ -6,9 +6,12 @@ Closed forms (solver_core/include/pedcert/foam.hpp):
   principal direction its own law, no lateral coupling);
 * a full unload from the largest loading energy Wmax returns int_0^Wmax (HU + (1 - HU)(W/Wmax)^SHAPE) dW,
   so one cycle dissipates (1 - HU) SHAPE / (SHAPE + 1) of the loading energy;
-* table B-6's law "a full unload dissipates AB" is HU = 0, SHAPE = AB / (1 - AB), and gives the
+* table B-6's law "a full unload dissipates AB" is HU = 0, SHAPE = AB / (1 - AB), and gave the
   histories of the three-slope kernel before issue 21 bit for bit (reference made by
-  tests/data/foam/README.md with that kernel);
+  tests/data/foam/README.md with that kernel); since the kernel computes the principal stretches with
+  its own closed form (sym3.hpp, issue 20 item 15) they agree with it to round-off (1.5e-13 mm of
+  17 mm, 1.4e-15 of the internal energy, measured), and the current kernel's histories are kept bit for
+  bit in b6_ab_law_current.npz (a model change regenerates it, as tests/data/foam/README.md says);
 * the one-point element's hourglass work never turns negative through compaction and rebound.
 """
 
@@ -28,6 +31,7 @@ from pedcert.fe.simulate import run_model
 from pedcert.verification.elements import foam_figures, foam_nonlinear_curve
 
 REFERENCE = Path(__file__).resolve().parents[1] / "data" / "foam" / "b6_ab_law_reference.npz"
+CURRENT = REFERENCE.with_name("b6_ab_law_current.npz")
 
 
 def _b6_pair_model(form: int) -> FEModel:
@@ -61,8 +65,22 @@ def _b6_pair_model(form: int) -> FEModel:
 
 
 @pytest.mark.parametrize("form", [1, 2])
-def test_b6_law_histories_bit_identical_to_the_three_slope_kernel(form):
+def test_b6_law_histories_match_the_three_slope_kernel_to_round_off(form):
+    """Same law, other eigen-decomposition: coordinates within 1e-12 of their 17 mm scale (measured
+    1.5e-13 mm), energies within 1e-13 relative (measured 1.4e-15); a wrong law differs at 1e-3 and up."""
     ref = np.load(REFERENCE)
+    h = run_model(_b6_pair_model(form))
+    assert h.ok, h.message
+    scale = np.abs(ref[f"x{form}"]).max()
+    assert np.abs(h.node_x - ref[f"x{form}"]).max() <= 1e-12 * scale
+    for k in ("energy_internal", "energy_hourglass", "energy_total"):
+        r = ref[f"{k}{form}"]
+        assert np.abs(h.channels[k] - r).max() <= 1e-13 * np.abs(r).max(), k
+
+
+@pytest.mark.parametrize("form", [1, 2])
+def test_b6_law_histories_bit_identical_to_the_current_kernel_reference(form):
+    ref = np.load(CURRENT)
     h = run_model(_b6_pair_model(form))
     assert h.ok, h.message
     assert np.array_equal(h.node_x, ref[f"x{form}"])
@@ -160,3 +178,15 @@ def test_tension_cut_off_holds_the_stress_at_tc():
     assert low.any() and high.any()
     np.testing.assert_allclose(stress[low], 1e-4 * e[low], rtol=0.03)
     np.testing.assert_allclose(stress[high], tc, rtol=0.03)
+
+
+def write_current() -> None:
+    """Regenerate b6_ab_law_current.npz with the installed kernel (tests/data/foam/README.md)."""
+    out = {}
+    for form in (1, 2):
+        h = run_model(_b6_pair_model(form))
+        assert h.ok, h.message
+        out[f"x{form}"], out[f"v{form}"] = h.node_x, h.node_v
+        for k in ("energy_internal", "energy_hourglass", "energy_total"):
+            out[f"{k}{form}"] = h.channels[k]
+    np.savez_compressed(CURRENT, **out)

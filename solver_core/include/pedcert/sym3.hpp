@@ -127,4 +127,22 @@ inline void sym3_eigen(const double a[6], double lam[3], double v[3][3]) {
   }
 }
 
+// sym3_eigen with the eigenvalues ascending (columns swapped with them): a three-element sorting
+// network, so equal inputs give equal orders.
+inline void sym3_eigen_ascending(const double a[6], double lam[3], double v[3][3]) {
+  sym3_eigen(a, lam, v);
+  auto swap_cols = [&](int i, int j) {
+    if (!(lam[j] < lam[i])) return;
+    const double t = lam[i];
+    lam[i] = lam[j], lam[j] = t;
+    for (int r = 0; r < 3; ++r) {
+      const double x = v[r][i];
+      v[r][i] = v[r][j], v[r][j] = x;
+    }
+  };
+  swap_cols(0, 1);
+  swap_cols(1, 2);
+  swap_cols(0, 1);
+}
+
 }  // namespace pedcert
