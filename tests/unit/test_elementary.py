@@ -93,3 +93,18 @@ def test_sym3_eigen_reconstructs_left_stretches_including_equal_eigenvalues():
         assert (np.abs(np.swapaxes(v, 1, 2) @ v - np.eye(3)) <= 1e-14 * 10).all()
         np.testing.assert_allclose(np.sort(lam, axis=1), np.linalg.eigvalsh(_sym(a6)), rtol=0, atol=1e-13 * scale.max())
         assert (np.linalg.det(v) > 0).all()
+
+
+def test_the_compiled_kernel_imports_no_cpu_dispatched_libm_function():
+    """The kernel's shared object must not call libm's sin, cos, tan, atan, atan2, exp, log, pow, acos,
+    asin, sincos or hypot (their glibc versions are chosen by CPU): `nm -D` lists what it imports."""
+    import shutil
+    import subprocess
+
+    nm = shutil.which("nm")
+    if nm is None:
+        pytest.skip("binutils' nm is not installed")
+    out = subprocess.run([nm, "-D", "--undefined-only", core.__file__], capture_output=True, text=True, check=True)
+    imported = {line.split()[-1].split("@")[0] for line in out.stdout.splitlines() if line.strip()}
+    dispatched = {"sin", "cos", "tan", "atan", "atan2", "exp", "log", "pow", "acos", "asin", "sincos", "hypot"}
+    assert not (imported & dispatched), sorted(imported & dispatched)
