@@ -240,7 +240,8 @@ def test_hourglass_other_than_ihq4_is_rejected_with_its_line(mesh, tmp_path):
 def test_impactor_deck_solved_reproduces_gv_impactor_bit_for_bit(tmp_path):
     """``gv impactor FCR --cases 7 --write-decks`` (80 mm, 3 ms) then ``pedcert solve`` of the written case
     deck: the same channels bit for bit as the command's road (impactor_model + run_impactor, what the command
-    runs), the same decks when written again, and the command's summary row recomputed from solve.h5. The run
+    runs), the same decks when written again, the command's summary row recomputed from solve.h5, and its
+    curves rebuilt from its history file by ``gv curves``. The run
     did something: the impactor reaches the bonnet (deflection > 10 mm) and the energy stays within 2 %."""
     import csv
 
@@ -275,6 +276,11 @@ def test_impactor_deck_solved_reproduces_gv_impactor_bit_for_bit(tmp_path):
     assert row["max_deflection_mm"] == f"{fd.max_deflection:.2f}"
     assert row["peak_force_kN"] == f"{fd.peak_force:.3f}"
     assert fd.max_deflection > 10.0
+    # the run's history file rebuilds its curves without the kernel (gv curves), byte for byte
+    first = (out / "FCR_case7_fd.csv").read_text()
+    r = CliRunner().invoke(app, ["gv", "curves", str(out)])
+    assert r.exit_code == 0, r.output
+    assert (out / "FCR_case7_fd.csv").read_text() == first
     e = channels["energy_total"]
     assert abs(e[-1] - e[0]) < 0.02 * e[0]
 

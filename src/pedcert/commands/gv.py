@@ -278,6 +278,55 @@ def impactor(
     )
 
 
+@app.command("curves")
+def curves(
+    folder: Annotated[
+        Path, typer.Argument(help="Output folder of gv impactor (its <NAME>_case<k>_history.csv files).")
+    ],
+    cfc: Annotated[
+        float | None,
+        typer.Option(
+            "--cfc", help="CFC class of the filtered force, Hz (default: assumptions force_filter_cfc)."
+        ),
+    ] = None,
+) -> None:
+    """Rebuild the force-deflection curves from the run histories, without the kernel.
+
+    Per case <NAME>_case<k>_fd.csv (loading / unloading on the 2.5 mm grid, unfiltered and CFC-filtered)
+    and _fd.png, per vehicle <NAME>_impactor_fd.png; the history files are rewritten with the filtered
+    force of this class (reference_data/gv/README.md, "Curves for a reviewer")."""
+    from pedcert.vehicles.fd_review import regenerate
+    from pedcert.vehicles.tables import load_thesis_medians
+
+    _checked(finite_in, cfc, "--cfc", 1.0, 10000.0, "Hz")
+    if not folder.is_dir():
+        typer.echo(f"error: {folder}: not a folder (give the --out folder of gv impactor)", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    try:
+        done = regenerate(folder, cfc)
+    except ValueError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OSError as err:  # a history file unreadable or an output not writable
+        typer.echo(f"error: {err.filename or folder}: {err.strerror or err}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    medians = load_thesis_medians()
+    typer.echo(
+        f"  {'shape':5s} {'id':>2s} {'region':12s} {'max defl mm':>11s} {'thesis mm':>9s} {'peak F kN':>9s} "
+        f"{'peak CFC kN':>11s} {'grid pts':>9s}"
+    )
+    for c in done:
+        fd = c.fd
+        med = medians.median_max_deflection(c.shape, c.case_id)
+        peak_f = "" if fd.force_filtered is None else f"{fd.force_filtered[: fd.i_max + 1].max():.2f}"
+        typer.echo(
+            f"  {c.shape:5s} {c.case_id:2d} {c.region:12s} {fd.max_deflection:11.1f} "
+            f"{'-' if med is None else f'{med[0]:g}':>9s} {fd.peak_force:9.2f} {peak_f:>11s} "
+            f"{len(fd.loading):4d}/{len(fd.unloading):<4d}"
+        )
+    typer.echo(f"{len(done)} case(s): curves and figures rewritten in {folder}")
+
+
 def _run_impactor_cases(
     shape,
     ids,
@@ -295,9 +344,9 @@ def _run_impactor_cases(
     from pedcert.deck import DeckError
     from pedcert.vehicles.assembly import impactor_model, run_impactor
     from pedcert.vehicles.export import run_mesh
+    from pedcert.vehicles.fd_review import CaseCurves, write_overview
     from pedcert.vehicles.impactor import write_case_results
     from pedcert.vehicles.mesh import resolve_wall_rows
-    from pedcert.vehicles.plot import force_deflection_figure, save
 
     wall_rows = resolve_wall_rows(wall_rows)
     mesh = run_mesh(shape, h, wall_rows=wall_rows)
@@ -374,13 +423,10 @@ def _run_impactor_cases(
             f"{fd.dissipated_fraction:.4f},{hg:.4f},{fd.loading_drop:.3f},{fd.unloading_excess:.3f},"
             f"{n_del},{m_del:.3f},{fd.loading_drop_filtered:.3f}"
         )
-        results.append((f"case {cid}", fd))
+        results.append(CaseCurves(shape, cid, im.case.region, fd))
     (out / f"{shape}_impactor_summary.csv").write_text("\n".join(summary) + "\n")
     if results:
-        save(
-            force_deflection_figure(results, f"{shape} impactor cases (table 5)"),
-            out / f"{shape}_impactor_fd.png",
-        )
+        write_overview(shape, results, out)
     if failed:
         typer.echo(f"error: {failed} case(s) did not finish", err=True)
         raise typer.Exit(EXIT_CASE_FAILED)

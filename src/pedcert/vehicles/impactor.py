@@ -21,8 +21,11 @@ Readings pedcert takes where table 5 leaves room (also stated in table5_impactor
   as close as possible to the outer surface"). Its path passes through the table point.
 
 Post-processing (thesis 2.5.2 / 3.1): deflection = displacement of the impactor CoG along the
-direction of travel; force = -mass * (CoG acceleration . direction); split at maximum deflection
-into loading and unloading; resampled at 2.5 mm steps.
+direction of travel; force = -mass * (CoG acceleration . direction); split at the sample of maximum
+deflection into loading (samples 0..i_max) and unloading (i_max..end), each discretised on the 2.5 mm
+grid (:func:`discretise`). A CFC-filtered copy of the force (the class of pedcert_assumptions.toml
+[impactor] force_filter_cfc) is filtered as a time history over the whole run, then split and
+discretised the same way; the deflection is not filtered.
 """
 
 from __future__ import annotations
@@ -130,6 +133,7 @@ class ForceDeflection:
     cfc: float | None = None  # Hz, class of the filtered force (None: not filtered)
     force_filtered: np.ndarray | None = None  # (n,) kN, the force through the CFC filter
     loading_filtered: np.ndarray | None = None  # (k, 2) as loading, of the filtered force
+    unloading_filtered: np.ndarray | None = None  # (k, 2) as unloading, of the filtered force
 
     @property
     def max_deflection(self) -> float:
@@ -179,15 +183,39 @@ def unloading_excess(loading: np.ndarray, unloading: np.ndarray) -> float:
     return float((unload[:, 1] - np.interp(unload[:, 0], load[:, 0], load[:, 1])).max())
 
 
-def _resample(defl: np.ndarray, force: np.ndarray, step: float, decreasing: bool) -> np.ndarray:
-    if len(defl) < 2:
-        return np.column_stack([defl, force])
-    order = np.argsort(defl, kind="stable")
-    d, f = defl[order], force[order]
-    grid = np.arange(0.0, d.max() + 1e-12, step)
-    grid = grid[grid >= d.min()]
-    out = np.column_stack([grid, np.interp(grid, d, f)])
-    return out[::-1] if decreasing else out
+def discretise(deflection, force, step: float, falling: bool = False) -> np.ndarray:
+    """One branch on the deflection grid: (k, 2) deflection (multiples of ``step``, mm), force (kN).
+
+    Thesis 3.1: "Displacements were discretised (2.5-mm steps)". The force at a grid deflection g is
+    the linear interpolation between the two samples where the branch first reaches g (loading: the
+    running maximum of the deflection reaches g; unloading, ``falling``: the running minimum falls to
+    g). A branch whose deflection moves monotonically gives plain linear interpolation, so F = k d is
+    returned exactly on the grid; a branch that steps back and forth is read at its first crossing
+    (sorting its samples by deflection would mix forces of different times). The grid runs from the
+    branch's first deflection to its furthest one, in the order the branch travels, and not below zero
+    (the impactor's start: the thesis ran "until the impactor returned to the initial position"); its
+    ends are not added (the maximum deflection is reported on its own)."""
+    d = np.asarray(deflection, float)
+    f = np.asarray(force, float)
+    if d.ndim != 1 or d.shape != f.shape or len(d) == 0:
+        raise ValueError(f"expected deflection and force of the same shape (n,), got {d.shape}, {f.shape}")
+    if not step > 0:
+        raise ValueError(f"the deflection step must be positive, got {step}")
+    s = -d if falling else d  # travel coordinate: rises along the branch
+    reach = np.maximum.accumulate(s)
+    if falling:
+        grid = step * np.arange(np.floor(d[0] / step), np.ceil(-reach[-1] / step) - 1.0, -1.0)
+    else:
+        grid = step * np.arange(np.ceil(d[0] / step), np.floor(reach[-1] / step) + 1.0)
+    sg = -grid if falling else grid
+    keep = (sg <= reach[-1]) & (grid >= 0.0)  # step * floor(r / step) may round past r
+    grid, sg = grid[keep], sg[keep]
+    k = np.searchsorted(reach, sg, side="left")  # first sample at or past g
+    prev = np.maximum(k - 1, 0)
+    # reach[k - 1] < sg <= reach[k] = s[k], and s[k - 1] <= reach[k - 1]: a proper bracket
+    span = np.where(k > 0, s[k] - s[prev], 1.0)
+    w = np.where(k > 0, (sg - s[prev]) / span, 1.0)
+    return np.column_stack([grid, f[prev] + w * (f[k] - f[prev])])
 
 
 def force_deflection(
@@ -195,9 +223,7 @@ def force_deflection(
 ) -> ForceDeflection:
     """Force-deflection from a CoG history: t (n,) ms, x_cog (n, 3) mm, a_cog (n, 3) mm/ms^2.
 
-    deflection = (x - x0) . d, force = -mass * a . d (kN), split at the maximum deflection. ``cfc``:
-    also the force through a CFC filter of that class (:mod:`pedcert.cfc`) and its loading curve; the
-    unfiltered curves stay the result (thesis 2.5.2 names no filter).
+    deflection = (x - x0) . d, force = -mass * a . d (kN), then :func:`curves_from_history`.
     """
     t = np.asarray(t, float)
     x = np.asarray(x_cog, float)
@@ -206,27 +232,38 @@ def force_deflection(
     d = d / np.linalg.norm(d)
     if x.ndim != 2 or x.shape[1] != 3 or a.shape != x.shape or t.shape != (len(x),):
         raise ValueError(f"expected t (n,), x_cog and a_cog (n, 3); got {t.shape}, {x.shape}, {a.shape}")
+    return curves_from_history(t, (x - x[0]) @ d, -mass * (a @ d), step, cfc)
+
+
+def curves_from_history(t, deflection, force, step: float = 2.5, cfc: float | None = None) -> ForceDeflection:
+    """Loading and unloading curves of a deflection (n,) mm and force (n,) kN history at t (n,) ms.
+
+    Split at the maximum deflection, each branch discretised on the ``step`` grid (:func:`discretise`).
+    ``cfc``: also the force through a CFC filter of that class (:mod:`pedcert.cfc`), filtered over the
+    whole history before the split, and its discretised branches; the unfiltered curves stay the
+    result's loading/unloading (thesis 2.5.2 names no filter)."""
+    t = np.asarray(t, float)
+    defl = np.asarray(deflection, float)
+    force = np.asarray(force, float)
+    if defl.shape != t.shape or force.shape != t.shape or t.ndim != 1:
+        raise ValueError(
+            f"expected t, deflection and force of one shape (n,); got {t.shape}, {defl.shape}, {force.shape}"
+        )
     if len(t) < 3 or np.any(np.diff(t) <= 0):
         raise ValueError("the time history needs at least 3 samples in increasing time")
-    defl = (x - x[0]) @ d
-    force = -mass * (a @ d)
     i_max = int(np.argmax(defl))
     w_load = float(np.trapezoid(force[: i_max + 1], defl[: i_max + 1]))
     w_unload = float(-np.trapezoid(force[i_max:], defl[i_max:]))
     filtered = None if cfc is None else _filtered(t, force, cfc)
+
+    def branches(f):
+        up = discretise(defl[: i_max + 1], f[: i_max + 1], step)
+        return up, discretise(defl[i_max:], f[i_max:], step, falling=True)
+
+    load, unload = branches(force)
+    load_f, unload_f = (None, None) if filtered is None else branches(filtered)
     return ForceDeflection(
-        t,
-        defl,
-        force,
-        i_max,
-        _resample(defl[: i_max + 1], force[: i_max + 1], step, False),
-        _resample(defl[i_max:], force[i_max:], step, True),
-        step,
-        w_load,
-        w_unload,
-        cfc,
-        filtered,
-        None if filtered is None else _resample(defl[: i_max + 1], filtered[: i_max + 1], step, False),
+        t, defl, force, i_max, load, unload, step, w_load, w_unload, cfc, filtered, load_f, unload_f
     )
 
 
@@ -254,6 +291,7 @@ def write_force_deflection_csv(fd: ForceDeflection, path: Path, header: str = ""
         phases = [("loading", fd.loading), ("unloading", fd.unloading)]
         if fd.loading_filtered is not None:
             phases.append((f"loading_cfc{fd.cfc:g}", fd.loading_filtered))
+            phases.append((f"unloading_cfc{fd.cfc:g}", fd.unloading_filtered))
         for phase, arr in phases:
             for dd, ff in arr:
                 w.writerow([phase, f"{dd:.4f}", f"{ff:.6f}"])
@@ -280,24 +318,19 @@ def missing_kernel_capabilities() -> list[str]:
 
 
 def write_case_results(case: ImpactorCase, t, x_cog, a_cog, out_dir: Path) -> ForceDeflection:
-    """Post-process one run: `<shape>_case<id>_fd.csv` and `.png` in `out_dir`; returns the curves."""
-    from pedcert.vehicles.plot import force_deflection_figure, save
+    """Post-process one run into `out_dir`: `<shape>_case<id>_history.csv`, `_fd.csv` and `_fd.png`
+    (:mod:`pedcert.vehicles.fd_review`); returns the curves."""
+    from pedcert.vehicles.fd_review import CaseCurves, write_case_outputs
     from pedcert.vehicles.tables import load_assumptions
 
     cfc = load_assumptions()["impactor"].get("force_filter_cfc")
     fd = force_deflection(
         t, x_cog, a_cog, case.direction, case.spec.mass, case.spec.deflection_step, cfc=cfc and float(cfc)
     )
-    out_dir.mkdir(parents=True, exist_ok=True)
-    stem = out_dir / f"{case.shape}_case{case.id}_fd"
     header = (
         f"{case.shape} impactor case {case.id} ({case.region}), thesis table 5\n"
         f"direction of travel ({case.direction[0]:+.4f}, {case.direction[1]:+.4f}, {case.direction[2]:+.4f})"
         f", impactor {case.spec.mass} kg at {case.spec.speed} m/s"
     )
-    write_force_deflection_csv(fd, stem.with_suffix(".csv"), header)
-    save(
-        force_deflection_figure([(f"case {case.id}", fd)], f"{case.shape} impactor case {case.id}"),
-        stem.with_suffix(".png"),
-    )
+    write_case_outputs(CaseCurves(case.shape, case.id, case.region, fd), out_dir, header)
     return fd

@@ -188,19 +188,95 @@ def save(fig: Figure, path: Path) -> None:
     fig.savefig(path, dpi=110)
 
 
-def force_deflection_figure(results, title: str = "") -> Figure:
-    """Loading (solid) and unloading (dashed) curves, one colour per case: results = [(label, fd)]."""
-    fig = Figure(figsize=(8, 5))
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    for i, (label, fd) in enumerate(results):
-        col = f"C{i % 10}"
-        ax.plot(fd.loading[:, 0], fd.loading[:, 1], color=col, label=f"{label} loading")
-        ax.plot(fd.unloading[:, 0], fd.unloading[:, 1], color=col, ls="--", label=f"{label} unloading")
+def _case_curves(ax, curves, medians, compact: bool = False) -> None:
+    """One case on ``ax`` (fd_review module docstring): raw, filtered branches, grid points, the thesis
+    median as far as the text gives it. Without a filter the unfiltered branches take the filtered' place."""
+    fd = curves.fd
+    filt = fd.force_filtered is not None
+    force = fd.force_filtered if filt else fd.force
+    load, unload = (fd.loading_filtered, fd.unloading_filtered) if filt else (fd.loading, fd.unloading)
+    tag = f"CFC {fd.cfc:g}" if filt else "unfiltered"
+    i = fd.i_max
+    # The raw force's first spike (the interface shell set in motion) can dwarf the curve: the scale
+    # follows the filtered force and the legend says when the raw peak lies off it.
+    top = 1.25 * max(float(force.max()), 1e-3)
+    bottom = min(0.0, float(force.min())) - 0.05 * top
+    raw_off = fd.force.max() > top or fd.force.min() < bottom
+    raw_label = "raw (unfiltered)" + (f", peak {fd.force.max():.1f} kN off scale" if raw_off else "")
+    if filt:
+        ax.plot(fd.deflection, fd.force, color="0.7", lw=0.5, label=raw_label)
+    ax.plot(fd.deflection[: i + 1], force[: i + 1], color="tab:blue", lw=1.4, label=f"loading, {tag}")
+    ax.plot(fd.deflection[i:], force[i:], color="tab:red", lw=1.4, label=f"unloading, {tag}")
+    ms = 2.0 if compact else 3.0
+    ax.plot(
+        load[:, 0],
+        load[:, 1],
+        "o",
+        ms=ms,
+        mfc="none",
+        color="tab:blue",
+        label=f"loading, {fd.step:g} mm grid",
+    )
+    ax.plot(
+        unload[:, 0],
+        unload[:, 1],
+        "s",
+        ms=ms,
+        mfc="none",
+        color="tab:red",
+        label=f"unloading, {fd.step:g} mm grid",
+    )
+    ax.axvline(
+        fd.max_deflection, color="k", ls=":", lw=0.8, label=f"max. deflection {fd.max_deflection:.1f} mm"
+    )
+    med = medians.median_max_deflection(curves.shape, curves.case_id)
+    if med is not None:
+        ax.axvline(
+            med[0],
+            color="tab:green",
+            ls="--",
+            lw=1.4,
+            label=f"thesis {med[1]} median max. deflection {med[0]:g} mm (text)",
+        )
+    figs = medians.figures[curves.case_id]
+    ax.plot([], [], " ", label=f"thesis median curve: {figs} only, not in the text")
+    ax.set_ylim(bottom, top)
     ax.set_xlabel("deflection (mm)")
     ax.set_ylabel("force (kN)")
-    ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    if compact:
+        ax.legend(fontsize=5.5, loc="upper left")
+    else:  # beside the axes, off the curves
+        ax.legend(fontsize=7.5, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+
+
+def case_curves_figure(curves, medians) -> Figure:
+    """The reviewer's figure of one impactor case (pedcert.vehicles.fd_review)."""
+    fig = Figure(figsize=(11.5, 5.5))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    _case_curves(ax, curves, medians)
+    ax.set_title(f"{curves.shape} impactor case {curves.case_id} ({curves.region}), thesis table 5")
+    fig.tight_layout()
+    return fig
+
+
+def vehicle_curves_figure(shape: str, cases, medians) -> Figure:
+    """The eight table-5 cases of one vehicle as thesis Fig. 25 groups them: one column per impact
+    location (spoiler 1/2, bumper 3/4, bonnet leading edge 5/6, bonnet 7/8), the centreline case above
+    the offset case; a case that is not in ``cases`` says so."""
+    fig = Figure(figsize=(22, 10))
+    FigureCanvasAgg(fig)
+    by_id = {c.case_id: c for c in cases}
+    for k in range(1, 9):
+        ax = fig.add_subplot(2, 4, (k + 1) // 2 if k % 2 else 4 + k // 2)
+        if k in by_id:
+            _case_curves(ax, by_id[k], medians, compact=True)
+            where = "centreline" if k % 2 else "y-offset"
+            ax.set_title(f"case {k} ({by_id[k].region}, {where})", fontsize=10)
+        else:
+            ax.text(0.5, 0.5, f"case {k}: not run", ha="center", va="center", transform=ax.transAxes)
+            ax.set_axis_off()
+    fig.suptitle(f"{shape} impactor cases (thesis table 5): force-deflection, loading and unloading")
     fig.tight_layout()
     return fig

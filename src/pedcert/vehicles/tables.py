@@ -481,3 +481,49 @@ def load_table5(path: Path | None = None) -> tuple[ImpactorSpec, list[ImpactorCa
     if [c.id for c in cases] != list(range(1, 9)):
         raise ValueError(f"{path}: expected cases 1..8 in order, got {[c.id for c in cases]}")
     return spec, cases
+
+
+# ------------------------------------------------------------------------- thesis impactor medians
+@dataclass(frozen=True)
+class ThesisMedians:
+    """What the thesis text gives of the impactor cases' median curves (thesis_impactor_medians.toml).
+
+    ``max_deflection``: (shape, case) -> (median maximum deflection mm, thesis section); ``figures``:
+    case -> the thesis figures that hold its median curve and corridor (missing from the text)."""
+
+    max_deflection: dict[tuple[str, int], tuple[float, str]]
+    figures: dict[int, str]
+    source: str
+
+    def median_max_deflection(self, shape: str, case_id: int) -> tuple[float, str] | None:
+        return self.max_deflection.get((shape, case_id))
+
+
+def load_thesis_medians(path: Path | None = None) -> ThesisMedians:
+    """thesis_impactor_medians.toml, checked: known shapes, cases 1-8, positive values, figures for 1-8."""
+    path = path or reference_file(GV_DIR, "thesis_impactor_medians.toml")
+    data = _load_toml(path)
+    out: dict[tuple[str, int], tuple[float, str]] = {}
+    for i, row in enumerate(data.get("median_max_deflection", []), start=1):
+        where = f"{path}: [[median_max_deflection]] number {i}"
+        try:
+            cases, shapes = [int(c) for c in row["cases"]], [str(s) for s in row["shapes"]]
+            value, section = float(row["value_mm"]), str(row["where"])
+        except (KeyError, TypeError, ValueError) as err:
+            raise ValueError(
+                f"{where}: missing or bad field ({err}); expected cases, shapes, value_mm, where"
+            ) from None
+        bad = [s for s in shapes if s not in SHAPES] + [str(c) for c in cases if not 1 <= c <= 8]
+        if bad or not math.isfinite(value) or value <= 0:
+            raise ValueError(
+                f"{where}: expected shapes of {', '.join(SHAPES)}, cases 1-8 and a positive value_mm; "
+                f"got {', '.join(bad) or value}"
+            )
+        for shape, case in itertools.product(shapes, cases):
+            if (shape, case) in out:
+                raise ValueError(f"{where}: {shape} case {case} is given twice")
+            out[shape, case] = (value, section)
+    figures = {int(k): str(v) for k, v in data.get("figures", {}).items()}
+    if sorted(figures) != list(range(1, 9)):
+        raise ValueError(f"{path}: [figures]: expected keys 1 to 8, got {sorted(figures)}")
+    return ThesisMedians(out, figures, str(data.get("source", "")))
