@@ -30,7 +30,8 @@ PROBE_MM = (20.0, 40.0, 60.0)  # deflections at which the loading force is compa
 
 def read_curve(path: Path) -> dict[str, np.ndarray]:
     """{'loading': (n, 2), 'unloading': (m, 2), ...} deflection mm, force kN from a *_fd.csv (also the
-    CFC-filtered loading, phase 'loading_cfc<class>', when the run wrote it)."""
+    CFC-filtered branches, phases 'loading_cfc<class>' and 'unloading_cfc<class>', when the run wrote
+    them)."""
     rows: dict[str, list[tuple[float, float]]] = {"loading": [], "unloading": []}
     with path.open() as f:
         for row in csv.DictReader(line for line in f if not line.startswith("#")):
