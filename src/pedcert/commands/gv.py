@@ -237,6 +237,9 @@ def impactor(
 
     Each case runs as a keyword deck (vehicle include + impactor, see README): written, read back and
     compiled as `pedcert solve` does, so `pedcert solve DIR/<NAME>_case<k>.k` gives the same result.
+    Per case: <NAME>_case<k>_history.csv (the run's deflection and force), _fd.csv (loading and unloading
+    on the 2.5 mm grid, unfiltered and CFC-filtered) and _fd.png; per vehicle <NAME>_impactor_fd.png
+    and _summary.csv (`gv curves DIR` rebuilds the curves from the histories).
     Curve checks (thesis 2.5.2 shape): `drop kN` is the largest fall of the loading force before its peak
     (0: monotonic rise), `CFC kN` the same of the CFC-filtered force (assumptions [impactor]
     force_filter_cfc), `unl-ld kN` the largest amount unloading lies above loading (<= 0: below)."""
