@@ -7,6 +7,10 @@ run ends before any head contact (status no_head_impact, a result of the table, 
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -261,6 +265,126 @@ def test_resume_runs_only_what_is_not_finished(local_study):
     r = runner.invoke(app, ["study", str(f3), "--out", str(out), "--workers", "2"])
     assert r.exit_code == 0 and "1 executed, 2 finished before" in r.output, r.output
     assert len(list((out / "runs").iterdir())) == 3
+
+
+def test_the_parquet_table_reads_back_as_the_csv(local_study):
+    """study.parquet (pyarrow, in the test extra) holds the CSV's rows and columns with the same values:
+    numbers as float64 (the responses too when no run has a head impact: all missing) or int64, text
+    as strings (an empty text reads back from the CSV as missing, from Parquet as "")."""
+    pytest.importorskip("pyarrow")
+    d, _, _ = local_study
+    csv = pd.read_csv(d / "local" / "study.csv")
+    pq = pd.read_parquet(d / "local" / "study.parquet")
+    assert list(pq.columns) == list(csv.columns) and len(pq) == len(csv) == 2
+    for col in csv.columns:
+        a, b = csv[col], pq[col]
+        if pd.api.types.is_numeric_dtype(b):
+            assert b.dtype in (np.float64, np.int64), (col, b.dtype)
+            np.testing.assert_array_equal(b.to_numpy(float), a.to_numpy(float), err_msg=col)
+        else:
+            assert pd.api.types.is_string_dtype(b), (col, b.dtype)
+            assert list(b.fillna("")) == [x if isinstance(x, str) else "" for x in a], col
+    assert pq["run"].dtype == np.int64 and pq["steps"].dtype == np.int64
+    assert all(pq[c].dtype == np.float64 for c in ("mu", "hit_ms", "hivel", "wad_mm", "peak_HEAD_GV_kN"))
+    assert pq["hit_ms"].isna().all() and (pq["case_status"] == "no_head_impact").all()
+
+
+def test_without_a_parquet_engine_the_study_says_so_once_and_writes_csv(tmp_path, monkeypatch):
+    from pedcert.study import table
+
+    monkeypatch.setattr(table, "parquet_engine", lambda: None)
+    files = table.write_table([{"run": 0, "mu": 0.3, "hit_ms": 1.5}], tmp_path)
+    assert set(files) == {"csv"} and not (tmp_path / "study.parquet").exists()
+    assert "pip install 'pedcert[study]'" in table.NO_PARQUET
+
+
+# The kill tests run the CLI as a process: SIGINT goes to the study process as Ctrl-C would, and
+# SIGKILL to one of its 'spawn' pool workers (a child whose command line runs multiprocessing's
+# spawn_main; the resource tracker is another child and is left alone).
+CLI = "from pedcert.cli import main; main()"
+
+
+def _study_process(f: Path, out: Path, workers: int) -> subprocess.Popen:
+    args = [sys.executable, "-c", CLI, "study", str(f), "--out", str(out), "--workers", str(workers)]
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_until(cond, proc: subprocess.Popen, timeout: float = 900.0) -> None:
+    t0 = time.monotonic()
+    while not cond():
+        assert proc.poll() is None, f"the study ended early: {proc.communicate()}"
+        assert time.monotonic() - t0 < timeout, "timed out"
+        time.sleep(0.05)
+
+
+def _workers(proc: subprocess.Popen) -> list:
+    psutil = pytest.importorskip("psutil")
+    kids = psutil.Process(proc.pid).children(recursive=True)
+    return [k for k in kids if "spawn_main" in " ".join(k.cmdline())]
+
+
+def _results(out: Path) -> dict[Path, bytes]:
+    return {p: p.read_bytes() for p in sorted((out / "runs").glob("*/result.json"))}
+
+
+def test_sigint_stops_the_study_and_the_rerun_runs_only_the_rest(local_study, tmp_path):
+    """Two runs on one worker, SIGINT once the first has its result: exit 130 with a message (no
+    traceback), the worker stopped at once (the second run lost, no record); the rerun executes
+    exactly that run, leaves the first run's result file byte for byte, and gives the table of the
+    study that was never interrupted."""
+    psutil = pytest.importorskip("psutil")
+    d, f, _ = local_study
+    out = tmp_path / "o"
+    proc = _study_process(f, out, 1)
+    _wait_until(lambda: (out / "runs").is_dir() and len(_results(out)) >= 1, proc)
+    workers = [w.pid for w in _workers(proc)]
+    proc.send_signal(signal.SIGINT)
+    so, se = proc.communicate(timeout=300)
+    assert proc.returncode == 130, (so, se)
+    assert "of 2 run(s) finished and kept in" in se and "the same command resumes" in se, se
+    assert "Traceback" not in se + so
+    time.sleep(0.5)
+    assert workers and not any(psutil.pid_exists(p) and psutil.Process(p).status() != "zombie"
+                               for p in workers)  # fmt: skip
+    before = _results(out)
+    assert len(before) == 1 and not (out / "study.csv").exists()
+    r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "1"])
+    assert r.exit_code == 0 and "1 executed, 1 finished before" in r.output, r.output
+    after = _results(out)
+    assert len(after) == 2 and all(after[p] == b for p, b in before.items())  # not run again
+    pd.testing.assert_frame_equal(_table(out), _table(d / "local"), check_exact=True)
+
+
+def test_a_killed_worker_is_replaced_and_no_run_is_done_twice(local_study, tmp_path):
+    """SIGKILL of a pool worker while a run is in the kernel breaks CPython's pool (every pending run
+    fails with BrokenProcessPool): the study starts a new pool and resubmits the unfinished runs; the
+    table equals the unkilled study's bit for bit, and a rerun executes nothing."""
+    d, f, _ = local_study
+    out = tmp_path / "o"
+    proc = _study_process(f, out, 2)
+
+    def both_in_a_run() -> bool:  # a run's decks written, no run finished: each worker holds a run
+        runs = out / "runs"
+        return runs.is_dir() and any(runs.glob("*/decks")) and not _results(out) and len(_workers(proc)) == 2
+
+    _wait_until(both_in_a_run, proc)
+    victim = _workers(proc)[0]
+    victim.kill()
+    so, se = proc.communicate(timeout=900)
+    assert proc.returncode == 0, (so, se)
+    assert "a worker died (BrokenProcessPool)" in se and "resubmitted to a new pool" in se, se
+    import re
+
+    m = re.search(r"2 run\(s\): (\d) executed, (\d) finished before, 0 failed", so)
+    assert m and int(m[1]) + int(m[2]) == 2 and "resubmitted after a worker died" in so, so
+    assert "Traceback" not in se + so
+    results = _results(out)
+    assert len(results) == 2
+    assert all(json.loads(b)["pid"] != victim.pid for b in results.values())
+    pd.testing.assert_frame_equal(_table(out), _table(d / "local"), check_exact=True)
+    r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "2"])
+    assert r.exit_code == 0 and "0 executed, 2 finished before" in r.output, r.output
+    assert _results(out) == results
 
 
 def test_a_failing_run_is_isolated_and_exits_3(tmp_path):

@@ -22,12 +22,15 @@ def study(
         bool, typer.Option("--dry-run", help="Print the runs the design expands to and stop.")
     ] = False,
 ) -> None:
-    """Run every point of a study; exit 0 all runs finished, 3 any run failed, 2 bad study file."""
+    """Run every point of a study; exit 0 all runs finished, 3 any run failed, 2 bad study file,
+    130 interrupted (the same command resumes)."""
     from pedcert.study.design import expand
     from pedcert.study.engine import (
         EXECUTORS,
         EXIT_BAD_INPUT,
+        EXIT_INTERRUPTED,
         EXIT_OK,
+        StudyInterrupted,
         StudyOptions,
         preflight,
         run_study,
@@ -68,10 +71,19 @@ def study(
     except RuntimeError as err:
         typer.echo(f"pedcert study: {err}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
+    except StudyInterrupted as err:
+        typer.echo(f"pedcert study: {err}", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    except KeyboardInterrupt:  # before or after the runs (building the executor, writing the table)
+        typer.echo("pedcert study: interrupted; finished runs are kept, the same command resumes", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     typer.echo(
         f"pedcert study: {len(res.records)} run(s): {res.executed} executed, {res.skipped} finished before, "
         f"{res.failed} failed; wall {res.wall_s:.1f} s"
+        + (f"; {res.resubmitted} resubmitted after a worker died" if res.resubmitted else "")
     )
+    for note in res.notes:
+        typer.echo(f"pedcert study: {note}", err=True)
     for rec in sorted(res.records, key=lambda r: r["index"]):
         if rec["status"] != "done":
             typer.echo(f"  run {rec['index']} ({rec.get('key')}): {rec['status']}: {rec['message'][:200]}")

@@ -22,14 +22,17 @@ STATUSES = ("ok", "no_head_impact", "unstable", "error")
 
 
 
-def local_process_pool(workers: int) -> ProcessPoolExecutor:
+def local_process_pool(workers: int, initializer=None) -> ProcessPoolExecutor:
     """Worker processes started with 'spawn', not 'fork': a process that has already run the kernel with
     OpenMP threads (a test session, a library caller) holds libgomp's thread pool, and a forked child
     that runs the kernel again can hang in it (seen: a study's workers asleep in the kernel after a
-    two-thread run in the same pytest process)."""
+    two-thread run in the same pytest process). ``initializer`` runs once in each worker (a study
+    makes its workers ignore SIGINT)."""
     import multiprocessing
 
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    return ProcessPoolExecutor(
+        max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=initializer
+    )
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,8 @@ Responses per case (units as in the results: ms, m/s, mm, kN, kg): C, H, HIT, HI
 |force| of every force group (``peak_<GROUP>_kN``); the four thesis 2.2.5 quality figures
 (``q_hourglass``, ``q_total_energy``, ``q_initial_contact``, ``q_added_mass``, fractions, limits of
 rule set tb024-v1-am50); deleted HBM mass at the end (``deleted_mass_kg``); kernel steps and wall.
-CSV always; Parquet when pyarrow or fastparquet is importable (pandas needs one of them).
+CSV always; Parquet when pyarrow or fastparquet is importable (pandas needs one of them; the study and
+test extras install pyarrow): without one the study says so once (:data:`NO_PARQUET`) and writes CSV only.
 """
 
 from __future__ import annotations
@@ -16,6 +17,10 @@ from pathlib import Path
 import numpy as np
 
 RESPONSES = ("hit_ms", "hivel", "wad_mm", "c_ms", "h_ms")
+NO_PARQUET = (
+    "no Parquet engine (neither pyarrow nor fastparquet is installed): the table is study.csv only; "
+    "pip install 'pedcert[study]' adds pyarrow"
+)
 
 
 def _num(v) -> float | None:
@@ -78,6 +83,9 @@ def write_table(rows: list[dict], out: Path) -> dict[str, Path]:
     import pandas as pd
 
     df = pd.DataFrame(rows)
+    for col in df.columns:
+        if is_numeric_column(col):  # all None (no head impact in any run) would be an object column
+            df[col] = pd.to_numeric(df[col], errors="coerce").astype("float64")
     files = {"csv": Path(out) / "study.csv"}
     # repr-exact floats, so that two runs of a study compare bit for bit in the CSV
     df.to_csv(files["csv"], index=False, float_format="%.17g")
@@ -85,6 +93,11 @@ def write_table(rows: list[dict], out: Path) -> dict[str, Path]:
         files["parquet"] = Path(out) / "study.parquet"
         df.to_parquet(files["parquet"], index=False)
     return files
+
+
+def is_numeric_column(col: str) -> bool:
+    """Responses, peak forces, quality figures, masses and times: float64 in the table."""
+    return col in RESPONSES or col.startswith(("peak_", "q_")) or col.endswith(("_kg", "_kN", "_s"))
 
 
 def parquet_engine() -> str | None:
