@@ -208,6 +208,84 @@ def test_joint_and_flesh_scales_keep_the_preload(tmp_path):
     del read_deck
 
 
+def test_arm_postures_build_the_table_c2_angles_and_keep_the_body():
+    """Each row of table C-2's arm postures: the built model measures its Ty, Uy, V, W exactly (and Tx,
+    Ux of table C-3, which C-2 does not give); every landmark off the arms stays where posture 3 has it."""
+    from pedcert.pedestrian.arm_postures import ANGLES, arm_posture_parameters, load_arm_postures
+    from pedcert.pedestrian.builder import build_am50
+    from pedcert.pedestrian.landmarks import model_frame, model_landmarks
+    from pedcert.pedestrian.posture import measure_posture
+
+    table = load_arm_postures()
+    assert sorted(table) == [(h, n) for h in ("GHBMC", "THUMS") for n in (1, 2, 3)]
+    assert table[("THUMS", 2)] == dict(zip(ANGLES, (106.0, 65.0, 152.0, 151.0), strict=True))
+    base = model_landmarks(build_am50())
+    arm_marks = {"SCr", "SCl", "HMr", "HMl", "USr", "USl"}
+    for (hbm, n), angles in table.items():
+        m = build_am50(arm_posture_parameters(hbm, n))
+        got = {ln.id: ln.value for ln in measure_posture(model_landmarks(m), model_frame(m))}
+        want = dict(Ty=angles["right_upper_arm_y"], Uy=angles["left_upper_arm_y"], V=angles["right_elbow"],
+                    W=angles["left_elbow"], Tx=100.0, Ux=100.0)  # fmt: skip
+        for key, ref in want.items():
+            assert got[key] == pytest.approx(ref, abs=1e-6), (hbm, n, key)
+        marks = model_landmarks(m)
+        for name, xyz in base.items():
+            if name not in arm_marks:
+                np.testing.assert_array_equal(marks[name], xyz, err_msg=name)
+    with pytest.raises(ValueError, match="table C-2 has no arm posture THUMS 4; it has GHBMC 1"):
+        arm_posture_parameters("THUMS", 4)
+
+
+def test_arm_posture_levels_write_their_own_pedestrian_decks(tmp_path):
+    """Levels 1 and 2: two pedestrian decks (OUT/pedestrians, named by content), two different
+    pedestrian.k in the runs, two keys; level 1 again: the same deck file and the same key. The
+    written decks measure table C-2's right elbow V (129 and 152 deg)."""
+    from pedcert.deck import read_deck
+    from pedcert.loadcase.runner import DEFAULT_SETTINGS
+    from pedcert.pedestrian.landmarks import deck_landmarks
+    from pedcert.pedestrian.posture import measure_posture
+    from pedcert.study.runs import RunTask, write_run_decks
+
+    text = TINY.replace('kind = "friction"', 'kind = "arm_posture"').replace("LEVELS", "[1, 2]")
+    st = load_study(write(tmp_path, text))
+    settings = {**DEFAULT_SETTINGS, **st.settings}
+    out = tmp_path / "o"
+    (k1, d1, _, ped1, _), (k2, d2, *_) = (write_run_decks(RunTask(i, p, st, out, settings))
+                                          for i, p in enumerate(expand(st)))  # fmt: skip
+    assert k1 != k2
+    a, b = (d / "decks" / "pedestrian.k" for d in (d1, d2))
+    assert a.read_bytes() != b.read_bytes()
+    decks = sorted(p.name for p in (out / "pedestrians").iterdir())
+    assert len(decks) == 2 and decks[0].startswith("arm_posture_THUMS_1_")
+    assert "table C-2 arm posture THUMS 1" in ped1.source
+    for path, v in ((a, 129.0), (b, 152.0)):
+        got = {ln.id: ln.value for ln in measure_posture(deck_landmarks(read_deck(path)))}
+        assert got["V"] == pytest.approx(v, abs=1e-3)
+    again = write_run_decks(RunTask(2, expand(st)[0], st, out, settings))
+    assert again[0] == k1 and len(list((out / "pedestrians").iterdir())) == 2
+
+
+def test_arm_posture_and_posture_refusals_name_what_is_missing(tmp_path):
+    """A whole-body posture factor is refused with what the builder lacks; an arm posture needs the
+    bundled pedestrian and a table C-2 posture number."""
+    cases = [
+        (TINY.replace("friction", "posture").replace("LEVELS", "[4]"), "s.toml:11: factors.mu.kind",
+         "solves the leg-length and trunk-length scales from the AC and HC heights"),
+        (TINY.replace("friction", "arm_posture").replace("LEVELS", "[1, 4]"), "s.toml:12: factors.mu.levels",
+         "4 is not an arm posture of table C-2 (THUMS: [1, 2, 3])"),
+        (TINY.replace("friction", "arm_posture").replace("LEVELS", '[1]\nhbm = "HIII"'),
+         "s.toml:13: factors.mu.hbm", "table C-2 has arm postures of GHBMC, THUMS, not 'HIII'"),
+        (TINY.replace('cases = ["FCR40"]', 'cases = ["FCR40"]\ndeck = "ped.k"')
+         .replace("friction", "arm_posture").replace("LEVELS", "[1]"), "s.toml:12: factors.mu.kind",
+         "cannot repose the deck given as study.deck"),
+    ]  # fmt: skip
+    (tmp_path / "ped.k").write_text("*KEYWORD\n*END\n")
+    for text, where, words in cases:
+        with pytest.raises(StudyError) as e:
+            load_study(write(tmp_path, text))
+        assert where in str(e.value) and words in str(e.value), str(e.value)
+
+
 # ------------------------------------------------------------------ runs: executors, resume, failure
 
 
@@ -289,13 +367,22 @@ def test_the_parquet_table_reads_back_as_the_csv(local_study):
     assert pq["hit_ms"].isna().all() and (pq["case_status"] == "no_head_impact").all()
 
 
-def test_without_a_parquet_engine_the_study_says_so_once_and_writes_csv(tmp_path, monkeypatch):
+def test_without_a_parquet_engine_the_study_says_so_once_and_writes_csv(local_study, tmp_path, monkeypatch):
+    """A rerun of the finished study without pyarrow: one line in the log and the note in the report,
+    study.csv written, the earlier study.parquet removed (it would no longer be this table)."""
+    import shutil
+
     from pedcert.study import table
 
+    d, f, _ = local_study
+    out = tmp_path / "copy"
+    shutil.copytree(d / "local", out)
     monkeypatch.setattr(table, "parquet_engine", lambda: None)
-    files = table.write_table([{"run": 0, "mu": 0.3, "hit_ms": 1.5}], tmp_path)
-    assert set(files) == {"csv"} and not (tmp_path / "study.parquet").exists()
-    assert "pip install 'pedcert[study]'" in table.NO_PARQUET
+    r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "1"])
+    assert r.exit_code == 0 and "0 executed, 2 finished before" in r.output, r.output
+    assert r.output.count(table.NO_PARQUET) == 1 and "Traceback" not in r.output
+    assert not (out / "study.parquet").exists() and (out / "study.csv").is_file()
+    assert "pip install &#39;pedcert[study]&#39; adds pyarrow" in (out / "study.html").read_text()
 
 
 # The kill tests run the CLI as a process: SIGINT goes to the study process as Ctrl-C would, and

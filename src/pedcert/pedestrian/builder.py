@@ -195,9 +195,13 @@ def _with_flesh(seg: Segment, tissue) -> Segment:
     return seg
 
 
-def build_am50() -> PedestrianModel:
-    """The open reference pedestrian AM50 in posture 3, in the pedestrian frame."""
-    par = load_builder_parameters()
+def build_am50(par: dict | None = None) -> PedestrianModel:
+    """The open reference pedestrian AM50 in posture 3, in the pedestrian frame.
+
+    ``par``: the builder parameters (default: reference_data/pedestrian/am50_builder.toml as read by
+    :func:`load_builder_parameters`); a study's arm posture changes its [posture] arm angles
+    (pedcert.pedestrian.arm_postures)."""
+    par = load_builder_parameters() if par is None else par
     dl = load_de_leva()
     joints_tab = load_joints()
     laws = load_soft_tissue()

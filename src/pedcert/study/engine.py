@@ -82,6 +82,14 @@ def preflight(study) -> None:
         raise study_error_at(study, "study.deck", str(err)) from None
     point = expand(study)[0]
     for f in study.factors:
+        if f.kind == "arm_posture":
+            from pedcert.pedestrian.arm_postures import build_arm_posture
+
+            for level in f.levels:  # each posture builds, without initial self-contact
+                try:
+                    build_arm_posture(str(f.params.get("hbm", "THUMS")), int(level))
+                except ValueError as err:
+                    raise study_error_at(study, f"factors.{f.name}.levels", str(err)) from None
         if f.kind not in ("joint_stiffness", "flesh_stiffness"):
             continue
         inputs = RunInputs([], {}, {})

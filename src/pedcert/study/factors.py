@@ -22,10 +22,17 @@ joint_stiffness        the moment-rotation slope of one joint (``joint``: its ti
 flesh_stiffness        the loading curve (stress) and E of the flesh foam of one surface      factor
                        (``surface``: the title "flesh SURFACE" in the deck, or all)
 setting                any numeric run setting (``key``: e.g. dt_mass_scale, tssfac)         its own
+arm_posture            the arm posture 1, 2 or 3 of thesis 4.1.3 / table C-2 (``hbm``: THUMS  posture
+                       or GHBMC, default THUMS): the bundled pedestrian rebuilt by pedcert's  number
+                       builder with that posture's arm angles (pedcert.pedestrian.arm_postures)
 =====================  ====================================================================  ==========
 
-Refused with a message (not wired honestly yet): posture and arm posture variants (a posture is a
-deck: give it as ``study.deck``, one study per posture).
+An arm posture is a pedestrian deck of its own, written once per level into ``OUT/pedestrians`` (named
+by its content's hash) and then, like every run, into the run's decks: two levels give two decks and
+two keys, the same level the same deck and key. It needs the bundled pedestrian (no ``study.deck``).
+
+Refused with a message: ``posture``, whole-body posture variants (table C-2 postures 4-11): what the
+builder cannot express is :data:`pedcert.pedestrian.arm_postures.WHOLE_BODY_REFUSAL`.
 
 Walking direction: the thesis (5.3.1) gives the speed (5.1 km/h, the IGLAD mean of adult males) but
 not the direction; pedcert's default is -y, the way the bundled pedestrian faces (it stands with its
@@ -40,6 +47,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pedcert.pedestrian.arm_postures import WHOLE_BODY_REFUSAL
 from pedcert.vehicles.tables import REGIONS
 
 KINDS = (
@@ -53,17 +61,16 @@ KINDS = (
     "joint_stiffness",
     "flesh_stiffness",
     "setting",
+    "arm_posture",
 )
-REFUSED = {
-    "posture": "posture variants are decks: give the posture's deck as study.deck (one study per posture)",
-    "arm_posture": "arm postures are decks: give the posture's deck as study.deck (one study per posture)",
-}
+REFUSED = {"posture": WHOLE_BODY_REFUSAL}
 PARAMS = {
     "pedestrian_speed": {"direction"},
     "vehicle_stiffness": {"area"},
     "joint_stiffness": {"joint"},
     "flesh_stiffness": {"surface"},
     "setting": {"key"},
+    "arm_posture": {"hbm"},
 }
 NUMERIC_SETTINGS = ("dt_mass_scale", "dt_max", "tssfac", "sliver_ratio", "threshold", "hivel_offset", "t_end")
 
@@ -78,6 +85,7 @@ class RunInputs:
     setup: dict
     pedestrian_edits: list[Callable] = field(default_factory=list)  # f(Deck)
     vehicle_edits: list[Callable] = field(default_factory=list)  # f(Deck)
+    arm_posture: tuple[str, int] | None = None  # (hbm, posture): build the pedestrian in it
 
 
 def validate_factor(f, err) -> None:
@@ -93,6 +101,20 @@ def validate_factor(f, err) -> None:
             raise err(k, f"unknown key for kind {f.kind}{extra}")
     values = [*f.levels, *(f.range or ()), *([f.baseline] if f.baseline is not None else [])]
     lo = min(values)
+    if f.kind == "arm_posture":
+        from pedcert.pedestrian.arm_postures import load_arm_postures
+
+        hbm = f.params.get("hbm", "THUMS")
+        have = sorted(p for h, p in load_arm_postures() if h == hbm)
+        if not have:
+            hbms = sorted({h for h, _ in load_arm_postures()})
+            raise err("hbm", f"table C-2 has arm postures of {', '.join(hbms)}, not {hbm!r}")
+        if f.range is not None:
+            raise err("range", f"arm_posture takes levels among the postures {have}, not a range")
+        for v in values:
+            if v not in have:
+                raise err("levels", f"{v:g} is not an arm posture of table C-2 ({hbm}: {have})")
+        return
     if f.kind == "collision_speed":
         from pedcert.loadcase.cases import load_setup
 
@@ -174,6 +196,8 @@ def apply(f, level: float, inputs: RunInputs) -> None:
         inputs.pedestrian_edits.append(
             lambda deck, n=f.params["surface"], s=float(level): scale_flesh(deck, n, s)
         )
+    elif k == "arm_posture":
+        inputs.arm_posture = (str(f.params.get("hbm", "THUMS")), int(level))
     else:  # validate_factor refuses every other kind
         raise ValueError(f"factor {f.name}: kind {k} cannot be applied")
 

@@ -107,7 +107,7 @@ def write_report(study, res, out: Path, opts) -> dict[str, Path]:
     """study_responses.png, study_tornado.png, study.html (templates/study.xhtml.j2)."""
     from pedcert import __version__
     from pedcert.report.dossier import environment
-    from pedcert.study.table import parquet_engine
+    from pedcert.study.table import NO_PARQUET, parquet_engine
 
     out = Path(out)
     files: dict[str, Path] = {}
@@ -134,6 +134,7 @@ def write_report(study, res, out: Path, opts) -> dict[str, Path]:
             peak_cols=peak_cols,
             q_cols=q_cols,
             parquet=parquet_engine(),
+            no_parquet=NO_PARQUET,
             images={k: v.name for k, v in files.items()},
         )
     )

@@ -73,6 +73,23 @@ def run_key(deck_dir: Path, settings: dict) -> str:
     return h.hexdigest()[:20]
 
 
+def arm_posture_deck(out: Path, hbm: str, posture: int) -> Path:
+    """OUT/pedestrians/arm_posture_<HBM>_<N>_<sha>.k: the reference pedestrian built in table C-2's arm
+    posture (pedcert.pedestrian.arm_postures), named by its content; written once, atomically (two
+    workers may build the same one at the same time)."""
+    from pedcert.pedestrian.arm_postures import arm_posture_deck_text
+
+    data = arm_posture_deck_text(hbm, posture).encode("latin-1")
+    folder = out / "pedestrians"
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"arm_posture_{hbm}_{posture}_{hashlib.sha256(data).hexdigest()[:16]}.k"
+    if not path.exists():
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    return path
+
+
 def build_inputs(study, point: dict, settings: dict):
     from pedcert.loadcase.cases import load_setup, select_cases
     from pedcert.study.factors import RunInputs, apply
@@ -90,7 +107,12 @@ def write_run_decks(task: RunTask):
 
     study = task.study
     inputs = build_inputs(study, task.point, task.settings)
-    ped = load_pedestrian(study.deck)
+    if inputs.arm_posture is not None:
+        ped = load_pedestrian(arm_posture_deck(Path(task.out), *inputs.arm_posture))
+        hbm, n = inputs.arm_posture
+        ped.source = f"{ped.source} (reference pedestrian AM50 in table C-2 arm posture {hbm} {n})"
+    else:
+        ped = load_pedestrian(study.deck)
     for edit in inputs.pedestrian_edits:
         edit(ped.deck)
 

@@ -217,6 +217,15 @@ def load_study(path: Path) -> Study:
             baseline = float(baseline)
         f = Factor(name, str(ft["kind"]), params, levels, rng, baseline)
         validate_factor(f, lambda key, msg, where=where: err(f"{where}.{key}" if key else where, msg))
+        if f.kind == "arm_posture":
+            if deck is not None:
+                raise err(
+                    f"{where}.kind",
+                    "arm_posture rebuilds the bundled reference pedestrian with pedcert's builder; it "
+                    "cannot repose the deck given as study.deck (give one deck per posture instead)",
+                )
+            if any(g.kind == "arm_posture" for g in factors):
+                raise err(f"{where}.kind", "a study has at most one arm_posture factor")
         factors.append(f)
     samples = st.get("samples", 0)
     seed = st.get("seed", 0)

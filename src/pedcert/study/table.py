@@ -89,9 +89,12 @@ def write_table(rows: list[dict], out: Path) -> dict[str, Path]:
     files = {"csv": Path(out) / "study.csv"}
     # repr-exact floats, so that two runs of a study compare bit for bit in the CSV
     df.to_csv(files["csv"], index=False, float_format="%.17g")
+    parquet = Path(out) / "study.parquet"
     if parquet_engine() is not None:
-        files["parquet"] = Path(out) / "study.parquet"
-        df.to_parquet(files["parquet"], index=False)
+        files["parquet"] = parquet
+        df.to_parquet(parquet, index=False)
+    elif parquet.exists():
+        parquet.unlink()  # an earlier invocation's table, no longer this one
     return files
 
 
