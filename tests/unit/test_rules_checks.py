@@ -304,3 +304,14 @@ def test_record_not_covering_the_window_fails(rs, signals):
         part = dataclasses.replace(cr, time_ms=cr.time_ms[sel], sensors={"HC": cr.sensors["HC"][sel]})
         c = _corridor_check(part, "HC_z", cset, 138.1, rs, {})
         assert c.passed is False and c.message.startswith(words)
+
+
+def test_quality_limits_are_read_once_for_checks_run_report_and_study(rs):
+    """Thesis 2.2.5: hourglass < 10 %, energy deviation < 15 %, initial contact < 1 %, added mass < 3 %;
+    the window of 'the simulation start' is pedcert's 1 ms. The run report and the study table read
+    the same numbers through the same method."""
+    from pedcert.loadcase.report import quality_limits
+
+    want = ({"hourglass": 0.10, "total_energy": 0.15, "initial_contact": 0.01, "added_mass": 0.03}, 1.0)
+    assert rs.quality_limits() == want
+    assert quality_limits() == want

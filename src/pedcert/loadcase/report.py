@@ -41,14 +41,7 @@ def quality_limits() -> tuple[dict[str, float], float]:
     """Rule set tb024-v1-am50's thesis 2.2.5 quality limits (shares) and the initial-contact window (ms)."""
     from pedcert.rules.ruleset import load_ruleset
 
-    rs = load_ruleset("tb024-v1-am50")
-    limits = {
-        "hourglass": float(rs.value("quality.hourglass_max_share")),
-        "total_energy": float(rs.value("quality.total_energy_max_deviation")),
-        "initial_contact": float(rs.value("quality.initial_contact_max_share")),
-        "added_mass": float(rs.value("quality.added_mass_max_share")),
-    }
-    return limits, float(rs.value("quality.initial_contact_window_ms"))
+    return load_ruleset("tb024-v1-am50").quality_limits()
 
 
 def quality_lines(results) -> list[str]:

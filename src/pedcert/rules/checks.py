@@ -489,18 +489,11 @@ def check_case(case: CaseResult, rs: RuleSet, cset: CorridorSet | None) -> CaseV
         else:
             cv.checks.append(_corridor_check(aligned, s, cset, cv.h_ms, rs, bad))
 
-    limits = {
-        "hourglass": float(rs.value("quality.hourglass_max_share")),
-        "total_energy": float(rs.value("quality.total_energy_max_deviation")),
-        "initial_contact": float(rs.value("quality.initial_contact_max_share")),
-        "added_mass": float(rs.value("quality.added_mass_max_share")),
-    }
+    limits, window = rs.quality_limits()
     bounds = (float(rs.value("quality.hbm_mass_kg_min")), float(rs.value("quality.hbm_mass_kg_max")))
     for channel, severity, message in quality_notes(aligned):
         cv.findings.append(Finding(case.case, channel, "quality", message, severity))
-    figures = quality_figures(
-        aligned, limits, float(rs.value("quality.initial_contact_window_ms")), hbm_mass_bounds_kg=bounds
-    )
+    figures = quality_figures(aligned, limits, window, hbm_mass_bounds_kg=bounds)
     for q in figures:
         rule = f"quality.{q.name}"
         if q.value is None:

@@ -48,6 +48,17 @@ class RuleSet:
     def value(self, key: str):
         return self.params[key].value
 
+    def quality_limits(self) -> tuple[dict[str, float], float]:
+        """The thesis 2.2.5 quality limits (shares, by criteria.quality_figures name) and the
+        initial-contact window (ms): the one reading of them (checks, run report, study table)."""
+        limits = {
+            "hourglass": float(self.value("quality.hourglass_max_share")),
+            "total_energy": float(self.value("quality.total_energy_max_deviation")),
+            "initial_contact": float(self.value("quality.initial_contact_max_share")),
+            "added_mass": float(self.value("quality.added_mass_max_share")),
+        }
+        return limits, float(self.value("quality.initial_contact_window_ms"))
+
     @property
     def cases(self) -> list[str]:
         return list(self.hit_limits)
