@@ -142,6 +142,33 @@ def test_bundled_studies_parse_and_expand():
     assert walk.cases == ["FCR40", "SUV40"] and [p["v_ped"] for p in expand(walk)] == [0.0, 5.1]
 
 
+def test_the_example_slurm_configuration_renders_a_job_script():
+    """reference_data/studies/dask_jobqueue_slurm.yaml is dask-jobqueue's SLURM section: read into
+    Dask's configuration it gives the job script of one node: one single-threaded worker per core
+    (one kernel thread per run), the job's memory split evenly (256 GiB / 64 = 4 GiB per worker), the
+    prologue that activates pedcert with OMP_NUM_THREADS=1. Nothing is submitted (no scale())."""
+    yaml = pytest.importorskip("yaml")
+    jobqueue = pytest.importorskip("dask_jobqueue")
+    import dask
+
+    from pedcert.data import reference_file
+
+    cfg = yaml.safe_load(reference_file("studies", "dask_jobqueue_slurm.yaml").read_text())
+    slurm = cfg["jobqueue"]["slurm"]
+    assert slurm["cores"] == slurm["processes"] == 64
+    with dask.config.set({f"jobqueue.slurm.{k}": v for k, v in slurm.items()}):
+        with jobqueue.SLURMCluster(scheduler_options={"dashboard_address": None}) as cluster:
+            script = cluster.job_script()
+    for line in ("#SBATCH -J pedcert-worker", "#SBATCH -p compute", "#SBATCH --cpus-per-task=64",
+                 "#SBATCH --mem=256G", "#SBATCH -t 12:00:00", "#SBATCH --exclusive",
+                 "export OMP_NUM_THREADS=1"):  # fmt: skip
+        assert line in script, (line, script)
+    worker = next(ln for ln in script.splitlines() if "distributed.cli.dask_worker" in ln)
+    for arg in ("--nthreads 1", "--nworkers 64", "--memory-limit 4.00GiB", "--lifetime 11h50m",
+                "--local-directory $TMPDIR"):  # fmt: skip
+        assert arg in worker, (arg, worker)
+
+
 # ------------------------------------------------------------------ factor wiring into the decks
 
 
