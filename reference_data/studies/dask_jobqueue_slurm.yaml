@@ -13,8 +13,9 @@ jobqueue:
     cores: 64                  # site specific: cores of one node
     processes: 64              # = cores: one single-threaded worker per core
     # Memory of the job (SLURM --mem), split evenly between the workers: 256 GiB / 64 = 4 GiB each.
-    # The bench measured INFO_RSS for one worker at the run default mesh (README "Studies"); 4 GiB
-    # leaves room for the result history of a full-length case and Dask's own share.
+    # bench/bench_study.py measured a worker's peak resident memory at 178.6 MB at the run default
+    # mesh (40 mm; the same for 0.8 and 8 ms runs, README "Studies"); 4 GiB leaves room for Dask's
+    # own worker process and for finer meshes.
     memory: 256GiB
     walltime: "12:00:00"
     queue: compute             # site specific: the partition
