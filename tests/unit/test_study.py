@@ -7,6 +7,10 @@ run ends before any head contact (status no_head_impact, a result of the table, 
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -138,6 +142,33 @@ def test_bundled_studies_parse_and_expand():
     assert walk.cases == ["FCR40", "SUV40"] and [p["v_ped"] for p in expand(walk)] == [0.0, 5.1]
 
 
+def test_the_example_slurm_configuration_renders_a_job_script():
+    """reference_data/studies/dask_jobqueue_slurm.yaml is dask-jobqueue's SLURM section: read into
+    Dask's configuration it gives the job script of one node: one single-threaded worker per core
+    (one kernel thread per run), the job's memory split evenly (256 GiB / 64 = 4 GiB per worker), the
+    prologue that activates pedcert with OMP_NUM_THREADS=1. Nothing is submitted (no scale())."""
+    yaml = pytest.importorskip("yaml")
+    jobqueue = pytest.importorskip("dask_jobqueue")
+    import dask
+
+    from pedcert.data import reference_file
+
+    cfg = yaml.safe_load(reference_file("studies", "dask_jobqueue_slurm.yaml").read_text())
+    slurm = cfg["jobqueue"]["slurm"]
+    assert slurm["cores"] == slurm["processes"] == 64
+    with dask.config.set({f"jobqueue.slurm.{k}": v for k, v in slurm.items()}):
+        with jobqueue.SLURMCluster(scheduler_options={"dashboard_address": None}) as cluster:
+            script = cluster.job_script()
+    for line in ("#SBATCH -J pedcert-worker", "#SBATCH -p compute", "#SBATCH --cpus-per-task=64",
+                 "#SBATCH --mem=256G", "#SBATCH -t 12:00:00", "#SBATCH --exclusive",
+                 "export OMP_NUM_THREADS=1"):  # fmt: skip
+        assert line in script, (line, script)
+    worker = next(ln for ln in script.splitlines() if "distributed.cli.dask_worker" in ln)
+    for arg in ("--nthreads 1", "--nworkers 64", "--memory-limit 4.00GiB", "--lifetime 11h50m",
+                "--local-directory $TMPDIR"):  # fmt: skip
+        assert arg in worker, (arg, worker)
+
+
 # ------------------------------------------------------------------ factor wiring into the decks
 
 
@@ -204,6 +235,84 @@ def test_joint_and_flesh_scales_keep_the_preload(tmp_path):
     del read_deck
 
 
+def test_arm_postures_build_the_table_c2_angles_and_keep_the_body():
+    """Each row of table C-2's arm postures: the built model measures its Ty, Uy, V, W exactly (and Tx,
+    Ux of table C-3, which C-2 does not give); every landmark off the arms stays where posture 3 has it."""
+    from pedcert.pedestrian.arm_postures import ANGLES, arm_posture_parameters, load_arm_postures
+    from pedcert.pedestrian.builder import build_am50
+    from pedcert.pedestrian.landmarks import model_frame, model_landmarks
+    from pedcert.pedestrian.posture import measure_posture
+
+    table = load_arm_postures()
+    assert sorted(table) == [(h, n) for h in ("GHBMC", "THUMS") for n in (1, 2, 3)]
+    assert table[("THUMS", 2)] == dict(zip(ANGLES, (106.0, 65.0, 152.0, 151.0), strict=True))
+    base = model_landmarks(build_am50())
+    arm_marks = {"SCr", "SCl", "HMr", "HMl", "USr", "USl"}
+    for (hbm, n), angles in table.items():
+        m = build_am50(arm_posture_parameters(hbm, n))
+        got = {ln.id: ln.value for ln in measure_posture(model_landmarks(m), model_frame(m))}
+        want = dict(Ty=angles["right_upper_arm_y"], Uy=angles["left_upper_arm_y"], V=angles["right_elbow"],
+                    W=angles["left_elbow"], Tx=100.0, Ux=100.0)  # fmt: skip
+        for key, ref in want.items():
+            assert got[key] == pytest.approx(ref, abs=1e-6), (hbm, n, key)
+        marks = model_landmarks(m)
+        for name, xyz in base.items():
+            if name not in arm_marks:
+                np.testing.assert_array_equal(marks[name], xyz, err_msg=name)
+    with pytest.raises(ValueError, match="table C-2 has no arm posture THUMS 4; it has GHBMC 1"):
+        arm_posture_parameters("THUMS", 4)
+
+
+def test_arm_posture_levels_write_their_own_pedestrian_decks(tmp_path):
+    """Levels 1 and 2: two pedestrian decks (OUT/pedestrians, named by content), two different
+    pedestrian.k in the runs, two keys; level 1 again: the same deck file and the same key. The
+    written decks measure table C-2's right elbow V (129 and 152 deg)."""
+    from pedcert.deck import read_deck
+    from pedcert.loadcase.runner import DEFAULT_SETTINGS
+    from pedcert.pedestrian.landmarks import deck_landmarks
+    from pedcert.pedestrian.posture import measure_posture
+    from pedcert.study.runs import RunTask, write_run_decks
+
+    text = TINY.replace('kind = "friction"', 'kind = "arm_posture"').replace("LEVELS", "[1, 2]")
+    st = load_study(write(tmp_path, text))
+    settings = {**DEFAULT_SETTINGS, **st.settings}
+    out = tmp_path / "o"
+    (k1, d1, _, ped1, _), (k2, d2, *_) = (write_run_decks(RunTask(i, p, st, out, settings))
+                                          for i, p in enumerate(expand(st)))  # fmt: skip
+    assert k1 != k2
+    a, b = (d / "decks" / "pedestrian.k" for d in (d1, d2))
+    assert a.read_bytes() != b.read_bytes()
+    decks = sorted(p.name for p in (out / "pedestrians").iterdir())
+    assert len(decks) == 2 and decks[0].startswith("arm_posture_THUMS_1_")
+    assert "table C-2 arm posture THUMS 1" in ped1.source
+    for path, v in ((a, 129.0), (b, 152.0)):
+        got = {ln.id: ln.value for ln in measure_posture(deck_landmarks(read_deck(path)))}
+        assert got["V"] == pytest.approx(v, abs=1e-3)
+    again = write_run_decks(RunTask(2, expand(st)[0], st, out, settings))
+    assert again[0] == k1 and len(list((out / "pedestrians").iterdir())) == 2
+
+
+def test_arm_posture_and_posture_refusals_name_what_is_missing(tmp_path):
+    """A whole-body posture factor is refused with what the builder lacks; an arm posture needs the
+    bundled pedestrian and a table C-2 posture number."""
+    cases = [
+        (TINY.replace("friction", "posture").replace("LEVELS", "[4]"), "s.toml:11: factors.mu.kind",
+         "solves the leg-length and trunk-length scales from the AC and HC heights"),
+        (TINY.replace("friction", "arm_posture").replace("LEVELS", "[1, 4]"), "s.toml:12: factors.mu.levels",
+         "4 is not an arm posture of table C-2 (THUMS: [1, 2, 3])"),
+        (TINY.replace("friction", "arm_posture").replace("LEVELS", '[1]\nhbm = "HIII"'),
+         "s.toml:13: factors.mu.hbm", "table C-2 has arm postures of GHBMC, THUMS, not 'HIII'"),
+        (TINY.replace('cases = ["FCR40"]', 'cases = ["FCR40"]\ndeck = "ped.k"')
+         .replace("friction", "arm_posture").replace("LEVELS", "[1]"), "s.toml:12: factors.mu.kind",
+         "cannot repose the deck given as study.deck"),
+    ]  # fmt: skip
+    (tmp_path / "ped.k").write_text("*KEYWORD\n*END\n")
+    for text, where, words in cases:
+        with pytest.raises(StudyError) as e:
+            load_study(write(tmp_path, text))
+        assert where in str(e.value) and words in str(e.value), str(e.value)
+
+
 # ------------------------------------------------------------------ runs: executors, resume, failure
 
 
@@ -261,6 +370,135 @@ def test_resume_runs_only_what_is_not_finished(local_study):
     r = runner.invoke(app, ["study", str(f3), "--out", str(out), "--workers", "2"])
     assert r.exit_code == 0 and "1 executed, 2 finished before" in r.output, r.output
     assert len(list((out / "runs").iterdir())) == 3
+
+
+def test_the_parquet_table_reads_back_as_the_csv(local_study):
+    """study.parquet (pyarrow, in the test extra) holds the CSV's rows and columns with the same values:
+    numbers as float64 (the responses too when no run has a head impact: all missing) or int64, text
+    as strings (an empty text reads back from the CSV as missing, from Parquet as "")."""
+    pytest.importorskip("pyarrow")
+    d, _, _ = local_study
+    csv = pd.read_csv(d / "local" / "study.csv")
+    pq = pd.read_parquet(d / "local" / "study.parquet")
+    assert list(pq.columns) == list(csv.columns) and len(pq) == len(csv) == 2
+    for col in csv.columns:
+        a, b = csv[col], pq[col]
+        if pd.api.types.is_numeric_dtype(b):
+            assert b.dtype in (np.float64, np.int64), (col, b.dtype)
+            np.testing.assert_array_equal(b.to_numpy(float), a.to_numpy(float), err_msg=col)
+        else:
+            assert pd.api.types.is_string_dtype(b), (col, b.dtype)
+            assert list(b.fillna("")) == [x if isinstance(x, str) else "" for x in a], col
+    assert pq["run"].dtype == np.int64 and pq["steps"].dtype == np.int64
+    assert all(pq[c].dtype == np.float64 for c in ("mu", "hit_ms", "hivel", "wad_mm", "peak_HEAD_GV_kN"))
+    assert pq["hit_ms"].isna().all() and (pq["case_status"] == "no_head_impact").all()
+
+
+def test_without_a_parquet_engine_the_study_says_so_once_and_writes_csv(local_study, tmp_path, monkeypatch):
+    """A rerun of the finished study without pyarrow: one line in the log and the note in the report,
+    study.csv written, the earlier study.parquet removed (it would no longer be this table)."""
+    import shutil
+
+    from pedcert.study import table
+
+    d, f, _ = local_study
+    out = tmp_path / "copy"
+    shutil.copytree(d / "local", out)
+    monkeypatch.setattr(table, "parquet_engine", lambda: None)
+    r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "1"])
+    assert r.exit_code == 0 and "0 executed, 2 finished before" in r.output, r.output
+    assert r.output.count(table.NO_PARQUET) == 1 and "Traceback" not in r.output
+    assert not (out / "study.parquet").exists() and (out / "study.csv").is_file()
+    assert "pip install &#39;pedcert[study]&#39; adds pyarrow" in (out / "study.html").read_text()
+
+
+# The kill tests run the CLI as a process: SIGINT goes to the study process as Ctrl-C would, and
+# SIGKILL to one of its 'spawn' pool workers (a child whose command line runs multiprocessing's
+# spawn_main; the resource tracker is another child and is left alone).
+CLI = "from pedcert.cli import main; main()"
+
+
+def _study_process(f: Path, out: Path, workers: int) -> subprocess.Popen:
+    args = [sys.executable, "-c", CLI, "study", str(f), "--out", str(out), "--workers", str(workers)]
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_until(cond, proc: subprocess.Popen, timeout: float = 900.0) -> None:
+    t0 = time.monotonic()
+    while not cond():
+        assert proc.poll() is None, f"the study ended early: {proc.communicate()}"
+        assert time.monotonic() - t0 < timeout, "timed out"
+        time.sleep(0.05)
+
+
+def _workers(proc: subprocess.Popen) -> list:
+    psutil = pytest.importorskip("psutil")
+    kids = psutil.Process(proc.pid).children(recursive=True)
+    return [k for k in kids if "spawn_main" in " ".join(k.cmdline())]
+
+
+def _results(out: Path) -> dict[Path, bytes]:
+    return {p: p.read_bytes() for p in sorted((out / "runs").glob("*/result.json"))}
+
+
+def test_sigint_stops_the_study_and_the_rerun_runs_only_the_rest(local_study, tmp_path):
+    """Two runs on one worker, SIGINT once the first has its result: exit 130 with a message (no
+    traceback), the worker stopped at once (the second run lost, no record); the rerun executes
+    exactly that run, leaves the first run's result file byte for byte, and gives the table of the
+    study that was never interrupted."""
+    psutil = pytest.importorskip("psutil")
+    d, f, _ = local_study
+    out = tmp_path / "o"
+    proc = _study_process(f, out, 1)
+    _wait_until(lambda: (out / "runs").is_dir() and len(_results(out)) >= 1, proc)
+    workers = [w.pid for w in _workers(proc)]
+    proc.send_signal(signal.SIGINT)
+    so, se = proc.communicate(timeout=300)
+    assert proc.returncode == 130, (so, se)
+    assert "of 2 run(s) finished and kept in" in se and "the same command resumes" in se, se
+    assert "Traceback" not in se + so
+    time.sleep(0.5)
+    assert workers and not any(psutil.pid_exists(p) and psutil.Process(p).status() != "zombie"
+                               for p in workers)  # fmt: skip
+    before = _results(out)
+    assert len(before) == 1 and not (out / "study.csv").exists()
+    r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "1"])
+    assert r.exit_code == 0 and "1 executed, 1 finished before" in r.output, r.output
+    after = _results(out)
+    assert len(after) == 2 and all(after[p] == b for p, b in before.items())  # not run again
+    pd.testing.assert_frame_equal(_table(out), _table(d / "local"), check_exact=True)
+
+
+def test_a_killed_worker_is_replaced_and_no_run_is_done_twice(local_study, tmp_path):
+    """SIGKILL of a pool worker while a run is in the kernel breaks CPython's pool (every pending run
+    fails with BrokenProcessPool): the study starts a new pool and resubmits the unfinished runs; the
+    table equals the unkilled study's bit for bit, and a rerun executes nothing."""
+    d, f, _ = local_study
+    out = tmp_path / "o"
+    proc = _study_process(f, out, 2)
+
+    def both_in_a_run() -> bool:  # a run's decks written, no run finished: each worker holds a run
+        runs = out / "runs"
+        return runs.is_dir() and any(runs.glob("*/decks")) and not _results(out) and len(_workers(proc)) == 2
+
+    _wait_until(both_in_a_run, proc)
+    victim = _workers(proc)[0]
+    victim.kill()
+    so, se = proc.communicate(timeout=900)
+    assert proc.returncode == 0, (so, se)
+    assert "a worker died (BrokenProcessPool)" in se and "resubmitted to a new pool" in se, se
+    import re
+
+    m = re.search(r"2 run\(s\): (\d) executed, (\d) finished before, 0 failed", so)
+    assert m and int(m[1]) + int(m[2]) == 2 and "resubmitted after a worker died" in so, so
+    assert "Traceback" not in se + so
+    results = _results(out)
+    assert len(results) == 2
+    assert all(json.loads(b)["pid"] != victim.pid for b in results.values())
+    pd.testing.assert_frame_equal(_table(out), _table(d / "local"), check_exact=True)
+    r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "2"])
+    assert r.exit_code == 0 and "0 executed, 2 finished before" in r.output, r.output
+    assert _results(out) == results
 
 
 def test_a_failing_run_is_isolated_and_exits_3(tmp_path):
