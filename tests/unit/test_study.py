@@ -359,8 +359,11 @@ def test_dask_local_cluster_gives_bit_identical_results(local_study):
 def test_resume_runs_only_what_is_not_finished(local_study):
     """A killed study leaves runs without result.json: a rerun runs exactly those, and a study with
     one more level runs only the new run (content addressing). No run is done twice."""
+    import shutil
+
     d, f, _ = local_study
-    out = d / "local"
+    out = d / "resume"  # a copy: the other tests compare with the two-run study in d / "local"
+    shutil.copytree(d / "local", out)
     keys = list(pd.read_csv(out / "study.csv")["key"])
     (out / "runs" / keys[1] / "result.json").unlink()  # as if killed while running
     r = runner.invoke(app, ["study", str(f), "--out", str(out), "--workers", "2"])
