@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from pedcert.report.dossier import render_html, render_pdf
+from pedcert.report.dossier import render_html
 from pedcert.rules.checks import NO_LANDMARKS, check_result_set
 from pedcert.rules.junit import write_junit
 from pedcert.rules.ruleset import load_ruleset
@@ -52,8 +52,13 @@ def test_full_dossier(tmp_path, full):
     verdict, cset = full
     p = render_html(verdict, cset, tmp_path / "dossier.html")
     root = _sections(p)
-    svgs = list(root.iter(f"{SVG}svg"))
+    figures = [d for d in root.iter(f"{XHTML}div") if d.get("class") == "figure"]
+    svgs = [el for d in figures for el in d if el.tag == f"{SVG}svg"]
     assert len(svgs) == 13  # HIT overview + one figure (7 signal panels) per case
+    # every case figure carries its legend, the window-end line explained
+    legends = ["".join(p.itertext()) for d in figures for p in d if p.get("class") == "legend"]
+    window = "window end: the earlier of H and the corridor end"
+    assert len(legends) == 12 and all(window in t for t in legends)
     text = p.read_text()
     # Self-contained: no external resource of any kind (namespace URIs are only names).
     for needle in ('href="http', "href='http", "src=", "<link", "<script", "url(http", "@import"):
@@ -63,15 +68,12 @@ def test_full_dossier(tmp_path, full):
     assert text.count('<tr><td class="l">FCR40</td>') >= 2
 
 
-def test_partial_dossier_and_pdf(tmp_path, partial):
+def test_partial_dossier(tmp_path, partial):
     p = render_html(partial, None, tmp_path / "dossier.html")
     _sections(p)
     text = p.read_text()
     assert "missing" in text and NO_LANDMARKS in text and "no corridor set" in text
     assert "sensors/T12" in text  # the NaN finding names the channel
-    pdf = render_pdf(partial, None, tmp_path / "dossier.pdf").read_bytes()
-    assert pdf.startswith(b"%PDF")
-    assert pdf.count(b"/Type /Page\n") + pdf.count(b"/Type /Page ") + pdf.count(b"/Type /Page>") >= 5
 
 
 def test_verdict_json_shape(tmp_path, full):

@@ -110,10 +110,11 @@ def test_failed_pdf_write_leaves_no_verdict_or_dossier(tmp_path, monkeypatch):
     import pedcert.report.dossier as dossier
     from pedcert.rules.pipeline import check_and_report
 
-    def boom(verdict, cset, path):
+    def boom(verdict, cset, path, html=None):
         raise OSError(f"cannot write {path}: disk full")
 
     monkeypatch.setattr(dossier, "render_pdf", boom)
+    monkeypatch.setattr("pedcert.report.pdf.require_pdf", lambda: None)  # with or without WeasyPrint
     out = tmp_path / "out"
     with pytest.raises(OSError, match="disk full"):
         check_and_report(
@@ -122,6 +123,7 @@ def test_failed_pdf_write_leaves_no_verdict_or_dossier(tmp_path, monkeypatch):
             out=out,
             only_case="FCR40",
             json_path=tmp_path / "v.json",
+            pdf=True,
         )
     assert not out.exists() or sorted(p.name for p in out.iterdir()) == []
     assert not (tmp_path / "v.json").exists()

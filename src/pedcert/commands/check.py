@@ -30,7 +30,15 @@ def check(
     json_path: Annotated[
         Path | None, typer.Option("--json", help="Also write the verdict JSON here.")
     ] = None,
-    no_pdf: Annotated[bool, typer.Option("--no-pdf", help="Skip the PDF dossier.")] = False,
+    pdf: Annotated[
+        bool,
+        typer.Option(
+            "--pdf", help="Also write OUT/dossier.pdf, the dossier printed by WeasyPrint (pedcert[pdf])."
+        ),
+    ] = False,
+    no_pdf: Annotated[
+        bool, typer.Option("--no-pdf", hidden=True, help="The default now; kept for old scripts.")
+    ] = False,
     landmarks: Annotated[
         Path | None,
         typer.Option(
@@ -59,6 +67,10 @@ def check(
     from pedcert.rules.pipeline import check_and_report, summary_lines
 
     try:
+        if pdf and not no_pdf:
+            from pedcert.report.pdf import require_pdf
+
+            require_pdf()  # before reading anything: one line naming the extra, exit 2
         lm = _read_landmarks(landmarks) if landmarks is not None else None
         rs = read_results(results, from_, map_file, case)
         outputs = check_and_report(
@@ -69,7 +81,7 @@ def check(
             out=out,
             junit=junit,
             json_path=json_path,
-            pdf=not no_pdf,
+            pdf=pdf and not no_pdf,
             only_case=case,
             landmarks=lm,
             landmarks_source=str(landmarks) if landmarks else "",

@@ -1,21 +1,20 @@
-"""Dossier figures: matplotlib object API on the Agg canvas (no pyplot state)."""
+"""Dossier figures as inline SVG (``pedcert.report.svgplot``): one grid of panels per case, the HIT chart."""
 
 from __future__ import annotations
 
-import io
-import re
+from html import escape
 
-import matplotlib
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
+from pedcert.report.svgplot import WIDTH, Panel, grid_svg, nice_ticks, tick_label
 from pedcert.rules.corridors import CorridorSet
 from pedcert.rules.signals import signal_values
 from pedcert.rules.verdict import CaseVerdict
 
 _STATE_COLOUR = {"passed": "#1a7f37", "failed": "#cf222e"}
-MAX_POINTS = 400  # per plotted curve; min/max decimation keeps every spike visible
+MAX_POINTS = 240  # per plotted curve; min/max decimation keeps every spike visible
+COLS = 3  # three panels a row: two case figures fit one A4 page
+ROW_H = 150.0  # user units (39 mm at the page width)
 
 
 def decimate(t: np.ndarray, *ys: np.ndarray, max_points: int = MAX_POINTS) -> tuple[np.ndarray, ...]:
@@ -34,86 +33,98 @@ def decimate(t: np.ndarray, *ys: np.ndarray, max_points: int = MAX_POINTS) -> tu
     return (t[idx], *(np.asarray(y)[idx] for y in ys))
 
 
-def case_figure(
-    cv: CaseVerdict, cset: CorridorSet | None, signals: list[str], width_in: float = 8.0
-) -> Figure:
+def case_panels(cv: CaseVerdict, cset: CorridorSet | None, signals: list[str]) -> list[Panel]:
     """One panel per signal: corridor band, median, submission, window end, first exceedance."""
-    rows = (len(signals) + 1) // 2
-    height = 1.9 * rows + 0.4
-    fig = Figure(figsize=(width_in, height))
-    FigureCanvasAgg(fig)
-    # A fixed layout: constrained layout doubles the rendering time of a 12-case dossier.
-    fig.subplots_adjust(
-        left=0.09, right=0.98, bottom=0.5 / height, top=1 - 0.3 / height, hspace=0.75, wspace=0.28
-    )
     checks = {c.rule: c for c in cv.checks}
     cr = cv.aligned
-    for k, s in enumerate(signals):
-        ax = fig.add_subplot(rows, 2, k + 1)
+    panels = []
+    for s in signals:
         chk = checks.get(s)
+        state = chk.state if chk is not None else "n/a"
+        unit = chk.unit if chk is not None else ""
+        p = Panel(
+            f"{s} [{unit}]: {state}" if unit else f"{s}: {state}",
+            _STATE_COLOUR.get(state, "#57606a"),
+            note="channel not submitted",
+        )
         cor = cset.get(cv.case, s) if cset is not None else None
         if cor is not None:
             tc, lo, hi, med = decimate(cor.time_ms, cor.lower, cor.upper, cor.median)
-            ax.fill_between(tc, lo, hi, color="#9ecae1", alpha=0.6, lw=0, label="corridor")
-            ax.plot(tc, med, color="#3182bd", lw=0.6, ls="--", label="median")
+            p.bands.append((tc, lo, hi, "#9ecae1"))
+            p.lines.append((tc, med, "median"))
         y = signal_values(cr, s) if cr is not None else None
         if y is not None and y.shape[0] == cr.n:
-            ax.plot(*decimate(np.asarray(cr.time_ms), y), color="black", lw=0.8, label="submission")
-        if chk is not None and chk.window_ms is not None:
-            ax.axvline(chk.window_ms[1], color="grey", lw=0.6, ls=":")
-        if chk is not None and chk.first_exceedance_ms is not None and y is not None:
-            t0 = chk.first_exceedance_ms
-            yv = float(np.interp(t0, cr.time_ms, y))
-            ax.plot(
-                [t0], [yv], marker="x", color="#cf222e", ms=7, mew=1.5, ls="none", label="first exceedance"
-            )
-        state = chk.state if chk is not None else "n/a"
-        unit = chk.unit if chk is not None else ""
-        ax.set_title(f"{cv.case} {s}: {state}", fontsize=8, color=_STATE_COLOUR.get(state, "#57606a"))
-        ax.set_xlabel("t [ms] (0 = C)", fontsize=7)
-        ax.set_ylabel(f"{s} [{unit}]", fontsize=7)
-        ax.tick_params(labelsize=6)
-        ax.locator_params(nbins=5)
-        if k == 0 and ax.get_legend_handles_labels()[0]:
-            # a panel with nothing drawn (the channel was dropped, e.g. a 3-D sensor array) gets
-            # no legend: matplotlib warns "No artists with labels" otherwise
-            ax.legend(fontsize=6, loc="best")
-    return fig
+            t = np.asarray(cr.time_ms, dtype=float)
+            p.lines.append((*decimate(t, y), "submission"))
+            if chk is not None and chk.first_exceedance_ms is not None:
+                t0 = chk.first_exceedance_ms
+                p.markers.append((t0, float(np.interp(t0, t, y)), "#cf222e"))
+        if chk is not None and chk.window_ms is not None and p.lines:
+            p.vlines.append((float(chk.window_ms[1]), "window"))
+        panels.append(p)
+    # one time axis for the whole figure
+    spans = [lim[0] for p in panels if (lim := p.limits()) is not None]
+    if spans:
+        xlim = (min(a for a, _ in spans), max(b for _, b in spans))
+        for p in panels:
+            p.xlim = xlim
+    return panels
 
 
-def hit_figure(cases: dict[str, CaseVerdict], width_in: float = 8.0) -> Figure:
-    """HIT of each case against the table 7 band."""
-    fig = Figure(figsize=(width_in, 2.8))
-    FigureCanvasAgg(fig)
-    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.12, top=0.9)
-    ax = fig.add_subplot(1, 1, 1)
+def case_figure(cv: CaseVerdict, cset: CorridorSet | None, signals: list[str]) -> str:
+    """The case's panels three a row (the legend and the time axis are HTML beside it)."""
+    return grid_svg(case_panels(cv, cset, signals), COLS, ROW_H, f"{cv.case}: signals and corridors")
+
+
+def hit_figure(cases: dict[str, CaseVerdict]) -> str:
+    """HIT of each case (dot, green inside / red outside) against the table 7 band and reference."""
     names = list(cases)
-    x = np.arange(len(names))
+    h, left, top, bottom, right = 180.0, 50.0, 6.0, 22.0, 10.0
+    aw, ah = WIDTH - left - right, h - top - bottom
+    vals = [v for cv in cases.values() for v in (cv.hit_min_ms, cv.hit_max_ms, cv.hit_ms) if v is not None]
+    lo, hi = (min(vals), max(vals)) if vals else (0.0, 1.0)
+    pad = max((hi - lo) * 0.08, 1.0)
+    lo, hi = lo - pad, hi + pad
+    ticks = nice_ticks(lo, hi, 5)
+    slot = aw / max(len(names), 1)
+
+    def sy(v: float) -> float:
+        return top + ah - (v - lo) / (hi - lo) * ah
+
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {WIDTH:.0f} {h:.0f}" width="100%" '
+        'preserveAspectRatio="xMidYMin meet" role="img" '
+        'font-family="DejaVu Sans, Verdana, Arial, sans-serif"><title>HIT against table 7</title>',
+        f'<rect x="{left}" y="{top}" width="{aw:.1f}" height="{ah:.1f}" fill="none" stroke="#57606a" '
+        'stroke-width="0.6"/>',
+        f'<text x="12" y="{top + ah / 2:.1f}" font-size="9.5" text-anchor="middle" '
+        f'transform="rotate(-90 12 {top + ah / 2:.1f})">HIT [ms]</text>',
+    ]
+    for v in ticks:
+        y = sy(float(v))
+        out.append(f'<path d="M{left},{y:.1f} h-3" stroke="#57606a" stroke-width="0.6"/>')
+        out.append(
+            f'<text x="{left - 5}" y="{y + 3:.1f}" font-size="8.5" text-anchor="end">'
+            f"{tick_label(v, ticks)}</text>"
+        )
     for i, n in enumerate(names):
         cv = cases[n]
-        if cv.hit_min_ms is not None:
-            ax.plot([i, i], [cv.hit_min_ms, cv.hit_max_ms], color="#9ecae1", lw=8, solid_capstyle="butt")
-            ax.plot([i - 0.25, i + 0.25], [cv.hit_ref_ms] * 2, color="#3182bd", lw=1)
+        x = left + slot * (i + 0.5)
+        if cv.hit_min_ms is not None and cv.hit_max_ms is not None:
+            y1, y2 = sy(cv.hit_max_ms), sy(cv.hit_min_ms)
+            out.append(
+                f'<rect x="{x - 7:.1f}" y="{y1:.1f}" width="14" height="{y2 - y1:.1f}" fill="#9ecae1"/>'
+            )
+        if cv.hit_ref_ms is not None:
+            out.append(
+                f'<path d="M{x - 14:.1f},{sy(cv.hit_ref_ms):.1f} h28" stroke="#3182bd" stroke-width="1.4"/>'
+            )
         if cv.hit_ms is not None:
             ok = cv.hit_min_ms is not None and cv.hit_min_ms <= cv.hit_ms <= cv.hit_max_ms
-            ax.plot([i], [cv.hit_ms], marker="o", color=_STATE_COLOUR["passed" if ok else "failed"], ms=5)
-    ax.set_xticks(x, names, fontsize=7)
-    ax.set_ylabel("HIT [ms]", fontsize=8)
-    ax.tick_params(labelsize=7)
-    ax.set_title("HIT (dots) against the table 7 limits (bars) and reference (line)", fontsize=8)
-    return fig
-
-
-def svg_markup(fig: Figure, salt: str) -> str:
-    """The figure as an inline <svg> element (no XML declaration or DOCTYPE), ids salted."""
-    buf = io.StringIO()
-    # Coarser path simplification keeps 12 cases x 7 panels at a few MB; invisible at this size.
-    rc = {"svg.fonttype": "none", "svg.hashsalt": salt, "path.simplify_threshold": 0.5}
-    with matplotlib.rc_context(rc):
-        fig.savefig(buf, format="svg", metadata={"Date": None})
-    text = buf.getvalue()
-    start = text.find("<svg")
-    text = text[start:]
-    text = re.sub(r"<!--.*?-->", "", text, flags=re.S)
-    # RDF metadata (namespaces, creator) adds nothing to an inline figure.
-    return re.sub(r"<metadata>.*?</metadata>", "", text, flags=re.S)
+            colour = _STATE_COLOUR["passed" if ok else "failed"]
+            out.append(f'<circle cx="{x:.1f}" cy="{sy(cv.hit_ms):.1f}" r="3.6" fill="{colour}"/>')
+        out.append(
+            f'<text x="{x:.1f}" y="{top + ah + 14:.1f}" font-size="9" text-anchor="middle">{escape(n)}</text>'
+        )
+    out.append("</svg>")
+    return "".join(out)

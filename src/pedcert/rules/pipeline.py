@@ -25,7 +25,7 @@ def check_and_report(
     out: Path = Path("pedcert-out"),
     junit: Path | None = None,
     json_path: Path | None = None,
-    pdf: bool = True,
+    pdf: bool = False,
     html: bool = True,
     only_case: str | None = None,
     landmarks: dict | None = None,
@@ -37,19 +37,26 @@ def check_and_report(
     that carries none (``pedcert check --landmarks FILE``); ``only_case`` restricts the scope,
     which verdict.json records (a subset is never ``certified``).
 
+    ``pdf`` prints the same XHTML with WeasyPrint (extra ``pedcert[pdf]``); without it the call
+    fails before any check with PdfUnavailable (a ValueError naming the extra).
+
     Raises ValueError for an unreadable rule set or corridor set (the CLI maps it to exit 2).
     """
     import dataclasses
 
     import numpy as np
 
-    from pedcert.report.dossier import render_html, render_pdf, sha256_of
+    from pedcert.report.dossier import dossier_html, render_html, render_pdf, sha256_of
     from pedcert.rules.checks import check_result_set
     from pedcert.rules.corridors import load_corridor_set
     from pedcert.rules.junit import write_junit
     from pedcert.rules.ruleset import load_ruleset
     from pedcert.rules.verdict import write_json
 
+    if pdf:
+        from pedcert.report.pdf import require_pdf
+
+        require_pdf()
     rs = load_ruleset(rule_set)
     all_cases = list(rs.hit_limits)
     if landmarks:
@@ -97,11 +104,13 @@ def check_and_report(
     with Staged() as staged:
         write_json(verdict, staged.path(out / "verdict.json"))
         files["verdict"] = out / "verdict.json"
+        # one XHTML string for both documents: the PDF is the HTML printed, never a second rendering
+        text = dossier_html(verdict, cset) if html or pdf else None
         if html:
-            render_html(verdict, cset, staged.path(out / "dossier.html"))
+            render_html(verdict, cset, staged.path(out / "dossier.html"), html=text)
             files["html"] = out / "dossier.html"
         if pdf:
-            render_pdf(verdict, cset, staged.path(out / "dossier.pdf"))
+            render_pdf(verdict, cset, staged.path(out / "dossier.pdf"), html=text)
             files["pdf"] = out / "dossier.pdf"
         if junit is not None:
             write_junit(verdict, staged.path(Path(junit)))
