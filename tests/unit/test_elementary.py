@@ -27,7 +27,8 @@ RNG = np.random.default_rng(2026)
 
 def _ulp_error(got: np.ndarray, ref_ld: np.ndarray) -> np.ndarray:
     ref = ref_ld.astype(np.float64)
-    return np.abs((got.astype(np.longdouble) - ref_ld) / np.spacing(np.abs(ref)).astype(np.longdouble)).astype(float)
+    err = (got.astype(np.longdouble) - ref_ld) / np.spacing(np.abs(ref)).astype(np.longdouble)
+    return np.abs(err).astype(float)
 
 
 @pytest.mark.parametrize(
@@ -68,7 +69,8 @@ def test_pow_of_hysteresis_ratios():
 
 def _sym(a6: np.ndarray) -> np.ndarray:
     a00, a11, a22, a01, a12, a20 = a6.T
-    return np.stack([np.stack([a00, a01, a20], -1), np.stack([a01, a11, a12], -1), np.stack([a20, a12, a22], -1)], -2)
+    rows = [np.stack([a00, a01, a20], -1), np.stack([a01, a11, a12], -1), np.stack([a20, a12, a22], -1)]
+    return np.stack(rows, -2)
 
 
 def _six(m: np.ndarray) -> np.ndarray:
@@ -91,7 +93,8 @@ def test_sym3_eigen_reconstructs_left_stretches_including_equal_eigenvalues():
         rebuilt = v @ (lam[:, :, None] * np.swapaxes(v, 1, 2))
         assert (np.abs(rebuilt - _sym(a6)) <= 1e-14 * scale * 10).all()
         assert (np.abs(np.swapaxes(v, 1, 2) @ v - np.eye(3)) <= 1e-14 * 10).all()
-        np.testing.assert_allclose(np.sort(lam, axis=1), np.linalg.eigvalsh(_sym(a6)), rtol=0, atol=1e-13 * scale.max())
+        ref = np.linalg.eigvalsh(_sym(a6))
+        np.testing.assert_allclose(np.sort(lam, axis=1), ref, rtol=0, atol=1e-13 * scale.max())
         assert (np.linalg.det(v) > 0).all()
 
 
@@ -104,7 +107,10 @@ def test_the_compiled_kernel_imports_no_cpu_dispatched_libm_function():
     nm = shutil.which("nm")
     if nm is None:
         pytest.skip("binutils' nm is not installed")
-    out = subprocess.run([nm, "-D", "--undefined-only", core.__file__], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [nm, "-D", "--undefined-only", core.__file__], capture_output=True, text=True, check=True
+    )
     imported = {line.split()[-1].split("@")[0] for line in out.stdout.splitlines() if line.strip()}
-    dispatched = {"sin", "cos", "tan", "atan", "atan2", "exp", "log", "pow", "acos", "asin", "sincos", "hypot"}
+    dispatched = {"sin", "cos", "tan", "atan", "atan2", "exp", "log", "pow", "acos", "asin", "sincos"}
+    dispatched |= {"hypot"}
     assert not (imported & dispatched), sorted(imported & dispatched)

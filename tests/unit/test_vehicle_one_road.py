@@ -108,8 +108,9 @@ def test_written_deck_and_vehicle_blocks_give_the_same_kernel_fields(both):
 
 
 def test_the_fields_hold_the_run_options(both, mesh):
-    """What the deck must mean: x-only body with the sliver nodes, foam form 1 (2 in the sri_areas) with QM 0.1, MST from the
-    strain (TH/2 + MST/2 = (1 - 0.8) OF), the collision speed on every deformable node and on the body."""
+    """What the deck must mean: x-only body with the sliver nodes, foam form 1 (2 in the sri_areas) with
+    QM 0.1, MST from the strain (TH/2 + MST/2 = (1 - 0.8) OF), the collision speed on every deformable
+    node and on the body."""
     deck_model, _, rep = both
     f = deck_model.compile()
     (body,) = next(s for s in deck_model.stages if isinstance(s, RigidBodies)).bodies
@@ -124,7 +125,8 @@ def test_the_fields_hold_the_run_options(both, mesh):
     region_of = {ex.part_id(mesh, i): p.region for i, p in enumerate(mesh.parts)}
     regions = [region_of[rep.part_ids[k]] for k in foam_rows]
     expected = [2 if r in ("spoiler", "bonnet_lead") else 1 for r in regions]
-    assert f["part_hexa_form"][foam_rows].tolist() == expected and sorted(set(regions)) == sorted(set(REGIONS))
+    assert f["part_hexa_form"][foam_rows].tolist() == expected
+    assert sorted(set(regions)) == sorted(set(REGIONS))
     deformable = [k for k, pid in enumerate(rep.part_ids) if pid not in rep.body_parts[0]]
     assert (f["part_hourglass_coef"][deformable] == ex.HOURGLASS_QM).all()
     (contacts,) = [s for s in deck_model.stages if isinstance(s, ContactBlock)]

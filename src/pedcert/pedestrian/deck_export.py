@@ -132,7 +132,8 @@ def deck_mass_properties(seg) -> tuple[float, np.ndarray, np.ndarray]:
     mass, cog, inertia = seg.rigid_properties()
     # Products of inertia of round-off size (1e-13 kg mm^2 against moments of 1e2-1e5) are zero: their
     # last digits followed numpy's CPU-dispatched loops, so the deck built on an Intel and an AMD CPU
-    # differed there (issue 20 item 15). The real ones (arms) are 8e-4 of the largest moment or more; round-off is 1e-17.
+    # differed there (issue 20 item 15). The real ones (arms) are 8e-4 of the largest moment or more;
+    # round-off is 1e-17.
     inertia = np.where(np.abs(inertia) < ROUND_OFF_INERTIA * np.abs(inertia).max(), 0.0, inertia)
     i = portable(_sig(inertia, 6), 10)  # the 10-wide *PART_INERTIA fields
     ixx, ixy, ixz, iyy, iyz, izz = (

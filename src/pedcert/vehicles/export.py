@@ -203,7 +203,8 @@ def vehicle_deck(
     kept = mesh if not sliver.any() else _without_hexes(mesh, keep)
     mats = vehicle_materials(mesh.shape, kept)
     sri = ", ".join(a for a in REGIONS if foam_elform(a, foam_form) == 2) or "none"
-    opts = f"foam ELFORM {foam_form} (2 in: {sri}), sliver ratio {sliver_ratio}, end-stop strain {end_stop_strain}"
+    opts = f"foam ELFORM {foam_form} (2 in: {sri}), sliver ratio {sliver_ratio}, "
+    opts += f"end-stop strain {end_stop_strain}"
     deck = Deck(
         title=f"pedcert generic vehicle {mesh.shape} (Klug 2018 appendix B), h = {mesh.element_size:g} mm, "
         f"{opts}, speed {speed:g} mm/ms"

@@ -370,7 +370,9 @@ def load_assumptions(path: Path | None = None) -> dict:
         raise ValueError(f"{path}: [foam] sri_areas must be a list of area names")
     unknown = sorted(set(areas) - set(REGIONS))
     if unknown:
-        raise ValueError(f"{path}: [foam] sri_areas: unknown area(s) {', '.join(unknown)}; expected {', '.join(REGIONS)}")
+        raise ValueError(
+            f"{path}: [foam] sri_areas: unknown area(s) {', '.join(unknown)}; expected {', '.join(REGIONS)}"
+        )
     return data
 
 
