@@ -29,13 +29,9 @@ double foam_curve(const MaterialModel& mm, int64_t mat, double ec, double* slope
 
 double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], double sig[6], double& wmax,
                    double* loading_slope) {
-  const double J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
-                   F[2] * (F[3] * F[7] - F[4] * F[6]);
   // Left stretch: b = F F^T = V^2 has the current principal directions n_i and lambda_i^2.
-  double b[6];  // b00, b11, b22, b01, b12, b20
-  const int bi[6] = {0, 1, 2, 0, 1, 2}, bj[6] = {0, 1, 2, 1, 2, 0};
-  for (int k = 0; k < 6; ++k)
-    b[k] = F[3 * bi[k]] * F[3 * bj[k]] + F[3 * bi[k] + 1] * F[3 * bj[k] + 1] + F[3 * bi[k] + 2] * F[3 * bj[k] + 2];
+  double b[6];
+  const double J = left_cauchy_green(F, b);
   // Closed-form 3x3 eigen-decomposition from the kernel's own elementary functions (pedcert/sym3.hpp);
   // for equal principal stretches any orthonormal basis of the shared eigenspace gives the same stress.
   double lam2[3], n[3][3];
@@ -80,8 +76,7 @@ double foam_stress(const MaterialModel& mm, int64_t mat, const double F[9], doub
   // Biot principal stresses Tn -> Cauchy: sigma = (1/J) sum lambda_i Tn_i n_i n_i^T.
   double sp[3];
   for (int i = 0; i < 3; ++i) sp[i] = lam[i] * Tn[i] / J;
-  for (int k = 0; k < 6; ++k)
-    sig[k] = sp[0] * n[bi[k]][0] * n[bj[k]][0] + sp[1] * n[bi[k]][1] * n[bj[k]][1] + sp[2] * n[bi[k]][2] * n[bj[k]][2];
+  from_principal(sp, n, sig);
   if (loading_slope) *loading_slope = loading;
   return tangent;
 }

@@ -81,12 +81,8 @@ double fu_chang_loading(const MaterialModel& mm, int64_t mat, double e, double r
 
 double fu_chang_stress(const MaterialModel& mm, int64_t mat, const double F[9], const double L[3][3],
                        double sig[6], double* hist, double* loading_slope) {
-  const double J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
-                   F[2] * (F[3] * F[7] - F[4] * F[6]);
-  const int bi[6] = {0, 1, 2, 0, 1, 2}, bj[6] = {0, 1, 2, 1, 2, 0};
-  double b[6];  // b = F F^T: b00, b11, b22, b01, b12, b20
-  for (int k = 0; k < 6; ++k)
-    b[k] = F[3 * bi[k]] * F[3 * bj[k]] + F[3 * bi[k] + 1] * F[3 * bj[k] + 1] + F[3 * bi[k] + 2] * F[3 * bj[k] + 2];
+  double b[6];  // b = F F^T
+  const double J = left_cauchy_green(F, b);
   // ascending: column 0 is the most compressed direction (the kernel's own closed form, sym3.hpp)
   double lam2[3], n[3][3];
   sym3_eigen_ascending(b, lam2, n);
@@ -150,8 +146,7 @@ double fu_chang_stress(const MaterialModel& mm, int64_t mat, const double F[9], 
   }
   double sp[3];
   for (int i = 0; i < 3; ++i) sp[i] = lam[i] * Tn[i] / J;
-  for (int k = 0; k < 6; ++k)
-    sig[k] = sp[0] * n[bi[k]][0] * n[bj[k]][0] + sp[1] * n[bi[k]][1] * n[bj[k]][1] + sp[2] * n[bi[k]][2] * n[bj[k]][2];
+  from_principal(sp, n, sig);
   if (loading_slope) *loading_slope = loading;
   return tangent;
 }

@@ -127,6 +127,27 @@ inline void sym3_eigen(const double a[6], double lam[3], double v[3][3]) {
   }
 }
 
+// Symmetric tensors in Voigt order 00, 11, 22, 01, 12, 20 (the row and column of entry k).
+constexpr int kVoigtRow[6] = {0, 1, 2, 0, 1, 2}, kVoigtCol[6] = {0, 1, 2, 1, 2, 0};
+
+// J = det F and the left Cauchy-Green tensor b = F F^T (Voigt order) of a row-major F.
+inline double left_cauchy_green(const double F[9], double b[6]) {
+  for (int k = 0; k < 6; ++k) {
+    const int i = kVoigtRow[k], j = kVoigtCol[k];
+    b[k] = F[3 * i] * F[3 * j] + F[3 * i + 1] * F[3 * j + 1] + F[3 * i + 2] * F[3 * j + 2];
+  }
+  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
+         F[2] * (F[3] * F[7] - F[4] * F[6]);
+}
+
+// sigma = sum_i s_i n_i n_i^T (Voigt order) from principal values and eigenvector columns n[.][i].
+inline void from_principal(const double s[3], const double n[3][3], double sig[6]) {
+  for (int k = 0; k < 6; ++k) {
+    const int i = kVoigtRow[k], j = kVoigtCol[k];
+    sig[k] = s[0] * n[i][0] * n[j][0] + s[1] * n[i][1] * n[j][1] + s[2] * n[i][2] * n[j][2];
+  }
+}
+
 // sym3_eigen with the eigenvalues ascending (columns swapped with them): a three-element sorting
 // network, so equal inputs give equal orders.
 inline void sym3_eigen_ascending(const double a[6], double lam[3], double v[3][3]) {
