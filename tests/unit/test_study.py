@@ -537,3 +537,37 @@ def test_main_effects_recover_a_plane_and_the_tornado_renders(tmp_path):
     assert main_effects(rows, fs, "SUV40", "hit_ms") == {}
     path, effects = plot_tornado(rows, fs, tmp_path / "t.png")
     assert path.is_file() and effects[("FCR40", "hivel")]["a"] == pytest.approx(0.2)
+
+
+def test_joint_list_scales_every_named_joint_together(tmp_path):
+    """joint = ["upper_neck", "lower_neck"]: both curves scaled about their preload, the others untouched;
+    a list with an unknown title is refused naming it; a number is refused naming the key."""
+    from pedcert.loadcase.pedestrian_input import load_pedestrian
+    from pedcert.study.factors import RunInputs, apply
+    from pedcert.study.spec import Factor
+
+    deck = load_pedestrian().deck
+
+    def curve(title):
+        rec = next(r for r in deck.joint_stiffness.values() if r.title.strip() == title)
+        c = deck.curves[int(rec["lcidph"])]
+        return c, c.sfo * (np.asarray(c.o, float) + c.offo)
+
+    before = {t: curve(t)[1].copy() for t in ("upper_neck", "lower_neck", "lumbar")}
+    inputs = RunInputs(cases=[], settings={}, setup={})
+    apply(Factor("neck", "joint_stiffness", {"joint": ["upper_neck", "lower_neck"]}, (1.0, 3.0)), 3.0, inputs)
+    for edit in inputs.pedestrian_edits:
+        edit(deck)
+    for t in ("upper_neck", "lower_neck"):
+        c, y = curve(t)
+        x = c.sfa * np.asarray(c.a, float)
+        m0 = np.interp(0.0, x, before[t])
+        np.testing.assert_allclose(y, m0 + 3.0 * (before[t] - m0), rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(curve("lumbar")[1], before["lumbar"])
+    bad = TINY.replace('kind = "friction"', 'kind = "joint_stiffness"\njoint = 3').replace("LEVELS", "[1, 2]")
+    with pytest.raises(StudyError, match=r"factors\.mu\.joint.*a list"):
+        load_study(write(tmp_path, bad))
+    unknown = TINY.replace('kind = "friction"', 'kind = "joint_stiffness"\njoint = ["upper_neck", "tail"]')
+    r = runner.invoke(app, ["study", str(write(tmp_path, unknown.replace("LEVELS", "[1, 2]"))),
+                            "--out", str(tmp_path / "o")])  # fmt: skip
+    assert r.exit_code == 2 and "no joint stiffness titled 'tail'" in r.output, r.output

@@ -17,8 +17,9 @@ vehicle_stiffness      the foam's primary slope T1 of one area (``area``: spoile
                        stay (thesis 5.1.3: "the slope of the primary stiffness gradient ...
                        was increased by a factor of 10")
 joint_stiffness        the moment-rotation slope of one joint (``joint``: its title in the   factor
-                       deck, or all) about the built posture, M = M(0) + s (M - M(0)): the
-                       preload stays, so the model still stands; stops and damping stay
+                       deck, a list of titles scaled together, or all) about the built
+                       posture, M = M(0) + s (M - M(0)): the preload stays, so the model
+                       still stands; stops and damping stay
 flesh_stiffness        the loading curve (stress) and E of the flesh foam of one surface      factor
                        (``surface``: the title "flesh SURFACE" in the deck, or all)
 setting                any numeric run setting (``key``: e.g. dt_mass_scale, tssfac)         its own
@@ -140,8 +141,13 @@ def validate_factor(f, err) -> None:
         area = f.params.get("area")
         if area not in (*REGIONS, "all"):
             raise err("area" if "area" in f.params else "", f"area must be one of {', '.join(REGIONS)}, all")
-    if f.kind == "joint_stiffness" and not isinstance(f.params.get("joint"), str):
-        raise err("joint" if "joint" in f.params else "", 'joint = "NAME" (its title in the deck) or "all"')
+    if f.kind == "joint_stiffness":
+        j = f.params.get("joint")
+        if not (isinstance(j, str) or (isinstance(j, list) and j and all(isinstance(x, str) for x in j))):
+            raise err(
+                "joint" if "joint" in f.params else "",
+                'joint = "NAME" (its title in the deck), a list ["NAME", ...] scaled together, or "all"',
+            )
     if f.kind == "flesh_stiffness" and not isinstance(f.params.get("surface"), str):
         raise err(
             "surface" if "surface" in f.params else "",
@@ -190,7 +196,9 @@ def apply(f, level: float, inputs: RunInputs) -> None:
             inputs.vehicle_edits.append(lambda deck, a=a, s=float(level): scale_foam_t1(deck, a, s))
     elif k == "joint_stiffness":
         inputs.pedestrian_edits.append(
-            lambda deck, j=f.params["joint"], s=float(level): scale_joint_stiffness(deck, j, s)
+            lambda deck, js=f.params["joint"], s=float(level): [
+                scale_joint_stiffness(deck, j, s) for j in ([js] if isinstance(js, str) else js)
+            ]
         )
     elif k == "flesh_stiffness":
         inputs.pedestrian_edits.append(
