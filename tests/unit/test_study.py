@@ -140,6 +140,15 @@ def test_bundled_studies_parse_and_expand():
     assert alone == [[n] for n in names]
     walk = load_study(reference_file("studies", "initial_velocity.toml"))
     assert walk.cases == ["FCR40", "SUV40"] and [p["v_ped"] for p in expand(walk)] == [0.0, 5.1]
+    # issue 18: sensitivity (baseline + 6 variants), calibration (12 log-LHS samples), corridor ensemble
+    sens = load_study(reference_file("studies", "pedestrian_sensitivity.toml"))
+    sp = expand(sens)
+    assert sens.cases == ["FCR40", "SUV30"] and len(sp) == 7 and sp[0] == {f.name: 1.0 for f in sens.factors}
+    assert sp[1]["neck_up"] == sp[1]["neck_low"] == 10.0  # the broken variant
+    cal = load_study(reference_file("studies", "pedestrian_calibration.toml"))
+    assert len(expand(cal)) == 12 and all(f.sampling == "log" for f in cal.factors)
+    ens = load_study(reference_file("studies", "demo_corridor_ensemble.toml"))
+    assert len(ens.cases) == 12 and [p["arm"] for p in expand(ens)] == [1, 2]
 
 
 def test_the_example_slurm_configuration_renders_a_job_script():
@@ -571,3 +580,22 @@ def test_joint_list_scales_every_named_joint_together(tmp_path):
     r = runner.invoke(app, ["study", str(write(tmp_path, unknown.replace("LEVELS", "[1, 2]"))),
                             "--out", str(tmp_path / "o")])  # fmt: skip
     assert r.exit_code == 2 and "no joint stiffness titled 'tail'" in r.output, r.output
+
+
+def test_lhs_log_sampling_fills_the_strata_of_the_logarithm(tmp_path):
+    """sampling = "log" over [0.25, 4]: one sample per stratum of ln x (each stratum ln 16 / 4 wide), so
+    two of four samples lie below 1 (linear sampling would put one of four below 1.19); bad values are
+    refused naming the key."""
+    head = '[study]\nname = "x"\ncases = ["FCR40"]\ndesign = "lhs"\nsamples = 4\nseed = 3\n'
+    f = '[factors.k]\nkind = "joint_stiffness"\njoint = "lumbar"\nrange = [0.25, 4.0]\nsampling = "log"\n'
+    pts = expand(load_study(write(tmp_path, head + f)))
+    strata = sorted(int((np.log(p["k"]) - np.log(0.25)) / (np.log(16.0) / 4)) for p in pts)
+    assert strata == [0, 1, 2, 3]
+    assert sum(p["k"] < 1.0 for p in pts) == 2
+    with pytest.raises(StudyError, match=r'factors\.k\.sampling.*expected "linear" or "log"'):
+        load_study(write(tmp_path, head + f.replace('"log"', '"cubic"')))
+    with pytest.raises(StudyError, match=r"factors\.k\.sampling.*above 0"):
+        load_study(write(tmp_path, head + f.replace("[0.25, 4.0]", "[-1.0, 4.0]")))
+    grid = head.replace('"lhs"', '"grid"') + f.replace("range = [0.25, 4.0]", "levels = [1.0]")
+    with pytest.raises(StudyError, match=r"factors\.k\.sampling.*design lhs only"):
+        load_study(write(tmp_path, grid))

@@ -4,7 +4,7 @@
 * ofat: the baseline (every factor at its baseline), then each factor through its other levels
   with the others at baseline: 1 + sum(n_i - 1) runs;
 * lhs: ``samples`` points of a Latin hypercube (scipy.stats.qmc.LatinHypercube, ``seed``) scaled to
-  each factor's range;
+  each factor's range (``sampling = "log"``: uniform in the logarithm, for scale factors);
 * points: the [[points]] tables, factors not named at their baseline.
 """
 
@@ -32,9 +32,11 @@ def expand(study) -> list[dict[str, float]]:
         from scipy.stats import qmc
 
         u = qmc.LatinHypercube(d=len(fs), seed=np.random.default_rng(study.seed)).random(study.samples)
-        lo = np.array([f.range[0] for f in fs])
-        hi = np.array([f.range[1] for f in fs])
+        log = np.array([f.sampling == "log" for f in fs])
+        lo = np.array([np.log(f.range[0]) if g else f.range[0] for f, g in zip(fs, log, strict=True)])
+        hi = np.array([np.log(f.range[1]) if g else f.range[1] for f, g in zip(fs, log, strict=True)])
         x = qmc.scale(u, lo, hi)
+        x[:, log] = np.exp(x[:, log])
         return [{f.name: float(v) for f, v in zip(fs, row, strict=True)} for row in x]
     if study.design == "points":
         base = {f.name: f.baseline for f in fs}

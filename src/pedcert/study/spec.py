@@ -18,6 +18,7 @@
     kind = "vehicle_stiffness" # what it changes (pedcert.study.factors.KINDS)
     area = "bonnet_lead"       # kind parameters
     levels = [1.0, 10.0]       # grid / ofat / points: the levels; lhs: range = [low, high]
+                               # lhs: sampling = "log" samples uniformly in ln(level) (scale factors)
     baseline = 1.0             # ofat / points: the level when the factor is not varied
 
     [[points]]                 # design = "points": one table per run, unnamed factors at baseline
@@ -35,7 +36,7 @@ from pathlib import Path
 
 DESIGNS = ("grid", "ofat", "lhs", "points")
 STUDY_KEYS = {"name", "deck", "cases", "design", "samples", "seed", "check"}
-FACTOR_KEYS = {"kind", "levels", "range", "baseline"}
+FACTOR_KEYS = {"kind", "levels", "range", "baseline", "sampling"}
 
 
 class StudyError(ValueError):
@@ -50,6 +51,7 @@ class Factor:
     levels: tuple = ()
     range: tuple[float, float] | None = None
     baseline: object = None
+    sampling: str = "linear"  # lhs: "linear" or "log" (uniform in ln x: scale factors)
 
 
 @dataclass
@@ -206,7 +208,14 @@ def load_study(path: Path) -> Study:
             if len(r) != 2 or not r[0] < r[1]:
                 raise err(f"{where}.range", "expected [low, high] with low < high")
             rng = (r[0], r[1])
+            sampling = ft.get("sampling", "linear")
+            if sampling not in ("linear", "log"):
+                raise err(f"{where}.sampling", f'expected "linear" or "log", got {sampling!r}')
+            if sampling == "log" and r[0] <= 0:
+                raise err(f"{where}.sampling", "log sampling needs a range above 0")
         else:
+            if "sampling" in ft:
+                raise err(f"{where}.sampling", "sampling applies to design lhs only")
             if "levels" not in ft:
                 raise err(where, f"design {design} needs levels = [...]")
             levels = _levels(ft["levels"], f"{where}.levels", err)
@@ -215,7 +224,7 @@ def load_study(path: Path) -> Study:
             if isinstance(baseline, bool) or not isinstance(baseline, int | float):
                 raise err(f"{where}.baseline", f"expected a number, got {baseline!r}")
             baseline = float(baseline)
-        f = Factor(name, str(ft["kind"]), params, levels, rng, baseline)
+        f = Factor(name, str(ft["kind"]), params, levels, rng, baseline, ft.get("sampling", "linear"))
         validate_factor(f, lambda key, msg, where=where: err(f"{where}.{key}" if key else where, msg))
         if f.kind == "arm_posture":
             if deck is not None:
