@@ -453,18 +453,20 @@ def _results(out: Path) -> dict[Path, bytes]:
     return {p: p.read_bytes() for p in sorted((out / "runs").glob("*/result.json"))}
 
 
-def test_sigint_stops_the_study_and_the_rerun_runs_only_the_rest(local_study, tmp_path):
-    """Two runs on one worker, SIGINT once the first has its result: exit 130 with a message (no
-    traceback), the worker stopped at once (the second run lost, no record); the rerun executes
-    exactly that run, leaves the first run's result file byte for byte, and gives the table of the
-    study that was never interrupted."""
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_sigint_stops_the_study_and_the_rerun_runs_only_the_rest(local_study, tmp_path, sig):
+    """Two runs on one worker, SIGINT (Ctrl-C) or SIGTERM (a batch system's walltime; the signal that
+    reaches a study started in the background, which ignores SIGINT) once the first has its result:
+    exit 130 with a message (no traceback), the worker stopped at once (the second run lost, no
+    record); the rerun executes exactly that run, leaves the first run's result file byte for byte,
+    and gives the table of the study that was never interrupted."""
     psutil = pytest.importorskip("psutil")
     d, f, _ = local_study
     out = tmp_path / "o"
     proc = _study_process(f, out, 1)
     _wait_until(lambda: (out / "runs").is_dir() and len(_results(out)) >= 1, proc)
     workers = [w.pid for w in _workers(proc)]
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     so, se = proc.communicate(timeout=300)
     assert proc.returncode == 130, (so, se)
     assert "of 2 run(s) finished and kept in" in se and "the same command resumes" in se, se

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 from typing import Annotated
 
 import typer
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
 
 
 def study(
@@ -23,7 +28,7 @@ def study(
     ] = False,
 ) -> None:
     """Run every point of a study; exit 0 all runs finished, 3 any run failed, 2 bad study file,
-    130 interrupted (the same command resumes)."""
+    130 interrupted by SIGINT or SIGTERM (the same command resumes)."""
     from pedcert.study.design import expand
     from pedcert.study.engine import (
         EXECUTORS,
@@ -66,6 +71,9 @@ def study(
         raise typer.Exit(EXIT_BAD_INPUT) from None
     opts = StudyOptions(out or Path(st.name), executor, scheduler, workers)
     typer.echo(f"pedcert study: {st.name}: {len(points)} run(s), executor {executor}, output {opts.out}")
+    # SIGTERM (a batch system's walltime, `kill`, scancel) stops a study as Ctrl-C does: a shell that
+    # starts a study in the background makes it ignore SIGINT, so SIGTERM is the signal that reaches it.
+    previous = signal.signal(signal.SIGTERM, _interrupt)
     try:
         res = run_study(st, opts, on_progress=lambda line: typer.echo(line, err=True))
     except RuntimeError as err:
@@ -77,6 +85,8 @@ def study(
     except KeyboardInterrupt:  # before or after the runs (building the executor, writing the table)
         typer.echo("pedcert study: interrupted; finished runs are kept, the same command resumes", err=True)
         raise typer.Exit(EXIT_INTERRUPTED) from None
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     typer.echo(
         f"pedcert study: {len(res.records)} run(s): {res.executed} executed, {res.skipped} finished before, "
         f"{res.failed} failed; wall {res.wall_s:.1f} s"
