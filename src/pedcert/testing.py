@@ -157,3 +157,77 @@ def reference_landmarks() -> dict[str, np.ndarray]:
     from pedcert.pedestrian.landmarks import model_landmarks
 
     return model_landmarks(place_in_vehicle(build_am50()))
+
+
+#: bending_spine_case geometry (mm): T12 and HC above AC along the pelvis's up axis (the reference
+#: pedestrian's initial 1230 - 949 and 1692 - 949, Z0 above), half the acetabulum distance.
+SPINE_T12_UP, SPINE_HC_UP, HALF_HIP = 281.0, 743.0, 92.5
+
+
+def bending_spine_case(
+    case: str = "FCR40",
+    *,
+    hit_ms: float = 80.0,
+    amp_mm: float = 60.0,
+    period_ms: float = 100.0,
+    roll_rad_per_ms: float = 0.005,
+    pelvis_vx: float = -5.0,
+    yaw_rad: float = 0.0,
+    time_shift_ms: float = 0.0,
+) -> CaseResult:
+    """A spine with a known bend in a rolling, translating pelvis; t = 0 at C, H at ``hit_ms``.
+
+    Pelvis frame (origin AC, axes lateral e_l, anterior e_a, up e_u): AC = (150 + pelvis_vx t, 0, 949)
+    (vehicle frame, mm, t in ms); roll theta = roll_rad_per_ms * t about the vehicle's -y
+    (e_l = (cos theta, 0, sin theta), e_u = (-sin theta, 0, cos theta)), then the whole body turned
+    by ``yaw_rad`` about the vertical through AC. ACl/ACr = AC +/- HALF_HIP e_l. In that frame
+    T12 = (-a(t), 0, SPINE_T12_UP), HC = (0, 0, SPINE_HC_UP), a(t) = amp_mm sin(2 pi t / period_ms)
+    for t >= 0 (0 before). Known answers: spine bend = atan(a / 281) + atan(a / (743 - 281)) degrees,
+    maximum 2 atan-sum at a = amp_mm, t = period_ms / 4, reversal at period_ms / 2 (if before H);
+    with yaw 0, HC velocity (m/s) = (pelvis_vx - 743 w cos theta, 0, -743 w sin theta), w the roll
+    rate. Forces: LEGS_BUMPER 1 kN from t = 0 (C), ARMS_GV a 3 kN triangle on [20, 40] ms (peak 30),
+    HBM_BONNET a 5 kN triangle on [25, 55] ms (peak 40), HEAD_GV 2 kN from H. ``time_shift_ms``
+    adds to the time (a solver time base, ``time_base = "raw"``).
+    """
+    t = np.round(np.arange(-2.0, hit_ms + TAIL_MS + DT / 2, DT), 10)
+    tp = np.clip(t, 0.0, None)
+    th = roll_rad_per_ms * tp
+    c, s = np.cos(th), np.sin(th)
+    zero = np.zeros_like(t)
+    el = np.column_stack([c, zero, s])
+    eu = np.column_stack([-s, zero, c])
+    ea = np.column_stack([zero, -np.ones_like(t), zero])
+    cy, sy = np.cos(yaw_rad), np.sin(yaw_rad)
+    yaw = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    el, eu, ea = el @ yaw.T, eu @ yaw.T, ea @ yaw.T
+    ac = np.column_stack([150.0 + pelvis_vx * tp, zero, np.full_like(t, 949.0)])
+    a = np.where(t >= 0.0, amp_mm * np.sin(2 * np.pi * tp / period_ms), 0.0)
+
+    def at(lat, ant, up):
+        return ac + lat[:, None] * el + ant[:, None] * ea + up[:, None] * eu
+
+    sensors = {
+        "AC": ac,
+        "ACl": at(np.full_like(t, HALF_HIP), zero, zero),
+        "ACr": at(np.full_like(t, -HALF_HIP), zero, zero),
+        "T12": at(-a, zero, np.full_like(t, SPINE_T12_UP)),
+        "HC": at(zero, zero, np.full_like(t, SPINE_HC_UP)),
+    }
+
+    def tri(t0, tp_, t1, peak):
+        return np.clip(np.minimum((t - t0) / (tp_ - t0), (t1 - t) / (t1 - tp_)), 0.0, None) * peak
+
+    forces = {
+        "LEGS_BUMPER": np.where(t >= 0.0, 1.0, 0.0),
+        "ARMS_GV": tri(20.0, 30.0, 40.0, 3.0),
+        "HBM_BONNET": tri(25.0, 40.0, 55.0, 5.0),
+        "HEAD_GV": np.where(t >= hit_ms - 1e-9, 2.0, 0.0),
+    }
+    return CaseResult(
+        case=case,
+        time_ms=t + time_shift_ms,
+        sensors=sensors,
+        forces=forces,
+        time_base="raw" if time_shift_ms else "c",
+        provenance={"producer": "pedcert.testing.bending_spine_case"},
+    )
