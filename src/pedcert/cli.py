@@ -11,6 +11,7 @@ from pedcert.commands import corridors as corridors_cmd
 from pedcert.commands import deck as deck_cmd
 from pedcert.commands import demo as demo_cmd
 from pedcert.commands import gv as gv_cmd
+from pedcert.commands import kinematics as kinematics_cmd
 from pedcert.commands import map as map_cmd
 from pedcert.commands import pedestrian as pedestrian_cmd
 from pedcert.commands import posture as posture_cmd
@@ -75,6 +76,7 @@ app.add_typer(deck_cmd.app, name="deck")
 app.command("check")(check_cmd.check)
 app.add_typer(corridors_cmd.app, name="corridors")
 app.command("compare")(compare_cmd.compare)
+app.command("kinematics")(kinematics_cmd.kinematics)
 app.add_typer(map_cmd.app, name="map")
 app.add_typer(gv_cmd.app, name="gv")
 app.command("posture")(posture_cmd.posture)
