@@ -135,7 +135,7 @@ def spine_figure(k: CaseKinematics, path: Path, step_ms: float = 10.0) -> Path:
     norm = Normalize(0.0, max(t_end, 1e-9))
     cmap = colormaps["viridis"]
     fig = _figure((13.0, 8.5))
-    grid = fig.add_gridspec(2, 2, height_ratios=[1.5, 1.0])
+    grid = fig.add_gridspec(2, 2, height_ratios=[1.5, 1.0], width_ratios=[1.5, 1.0])
     ax_g, ax_p, ax_b = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1]), fig.add_subplot(grid[1, :])
     frame_name = "pelvis frame" if k.frame.kind == "pelvis" else "relative to AC (translation only)"
     for i, tm in zip(idx, times, strict=True):
