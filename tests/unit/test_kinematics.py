@@ -196,3 +196,18 @@ def test_detection_from_ruleset():
     d = Detection.from_ruleset(load_ruleset("tb024-v1-am50"))
     assert d.c_groups[0] == "LEGS_BUMPER" and d.h_group == "HEAD_GV"
     assert d.hivel_offset_ms == 0.1 and d.guards == {"HBM_BUMPER": ["ARMS_GV"]}
+
+
+def test_record_before_c_is_an_error():
+    """No C found (LEGS_BUMPER zero) and the record at t < 0 only: nothing to measure."""
+    cr = bending_spine_case()
+    keep = cr.time_ms < 0.0
+    cr = dataclasses.replace(
+        cr,
+        time_ms=cr.time_ms[keep],
+        sensors={k: v[keep] for k, v in cr.sensors.items()},
+        forces={k: v[keep] for k, v in cr.forces.items()},
+    )
+    with pytest.raises(KinematicsError) as e:
+        case_kinematics(cr)
+    assert str(e.value) == "case FCR40: the record ends at t = -0.1 ms, before C (t = 0)"

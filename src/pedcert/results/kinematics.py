@@ -303,6 +303,8 @@ def case_kinematics(
     if h_ms is None:
         notes.append(f"no head contact (forces/{det.h_group}): windows end with the record")
     t = np.asarray(aligned.time_ms, dtype=float)
+    if not (t >= 0.0).any():
+        raise KinematicsError(f"case {case.case}: the record ends at t = {t[-1]:g} ms, before C (t = 0)")
     fr = pelvis_frame(aligned, frame)
     if fr.kind == "translation":
         notes.append("positions relative to AC by translation only (no pelvis rotation)")
