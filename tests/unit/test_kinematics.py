@@ -73,6 +73,9 @@ def test_sign_reversal_at_half_period():
     assert k.spine.t12_side_change_ms == pytest.approx(50.0, abs=1e-6)  # T12 lateral = -a(t)
     assert k.spine.bend_at_end_deg == pytest.approx(_bend_closed(60 * np.sin(1.6 * np.pi)), abs=1e-9)
     assert k.h_ms == pytest.approx(80.0) and k.hit_ms == pytest.approx(80.0)
+    # the roll is in the lateral-up plane, so the translation-only view gives the same planar angle
+    tr = case_kinematics(bending_spine_case(), frame="translation")
+    np.testing.assert_allclose(tr.spine.bend_deg, k.spine.bend_deg, atol=1e-9)
 
 
 def test_reversal_after_h_is_not_reported():
