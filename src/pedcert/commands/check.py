@@ -22,7 +22,14 @@ def check(
     rule_set: Annotated[
         str, typer.Option("--rule-set", help="Rule-set name or TOML file.")
     ] = "tb024-v1-am50",
-    corridors: Annotated[str | None, typer.Option("--corridors", help="Corridor-set name or file.")] = None,
+    corridors: Annotated[
+        str | None,
+        typer.Option(
+            "--corridors",
+            help="Corridor-set name or file; 'none' for no set. Default: the bundled demonstration set "
+            "when it is installed (never a certification), else none.",
+        ),
+    ] = None,
     out: Annotated[Path, typer.Option("--out", help="Folder for verdict.json and the dossier.")] = Path(
         "pedcert-out"
     ),
@@ -64,8 +71,10 @@ def check(
     1 unless --allow-incomplete. Only a complete pass of all load cases is CERTIFIED.
     """
     from pedcert.results.readers import read_results
+    from pedcert.rules.corridors import choose_corridors
     from pedcert.rules.pipeline import check_and_report, summary_lines
 
+    chosen = choose_corridors(corridors)
     try:
         if pdf and not no_pdf:
             from pedcert.report.pdf import require_pdf
@@ -77,7 +86,8 @@ def check(
             rs,
             input_paths=[results] + ([map_file] if map_file else []) + ([landmarks] if landmarks else []),
             rule_set=rule_set,
-            corridors=corridors,
+            corridors=chosen.spec,
+            corridors_default=chosen.default,
             out=out,
             junit=junit,
             json_path=json_path,

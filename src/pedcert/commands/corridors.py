@@ -34,13 +34,35 @@ def build(
     exclude: Annotated[
         str, typer.Option("--exclude", help="any_case (thesis 4.2.5) or per_case.")
     ] = "any_case",
+    demonstration: Annotated[
+        bool,
+        typer.Option(
+            "--demonstration",
+            help="Mark the set a demonstration set (built from pedcert's own pedestrian variants): "
+            "verdicts against it never read CERTIFIED; records the ensemble, this command, the commit "
+            "and every source's pedestrian deck sha256.",
+        ),
+    ] = False,
+    ensemble: Annotated[
+        str | None,
+        typer.Option("--ensemble", help="With --demonstration: the members and what varied between them."),
+    ] = None,
 ) -> None:
     """Corridors from RESULTSET... by the thesis method; writes FILE and FILE.report.txt."""
+    from pedcert.provenance import current
     from pedcert.results.readers import read_results
     from pedcert.rules.corridor_build import build_corridor_set
+    from pedcert.rules.corridor_sources import duplicate_warnings, mark_demonstration, source_models
     from pedcert.rules.corridors import write_corridor_set
     from pedcert.rules.ruleset import load_ruleset
 
+    if demonstration and official:
+        typer.echo("pedcert corridors build: a set cannot be both --official and --demonstration", err=True)
+        raise typer.Exit(2)
+    if ensemble is not None and not demonstration:
+        typer.echo("pedcert corridors build: --ensemble describes a --demonstration set", err=True)
+        raise typer.Exit(2)
+    demo_lines: list[str] = []
     try:
         rs = load_ruleset(rule_set)
         labels = [_label(p) for p in resultsets]
@@ -51,13 +73,27 @@ def build(
             sets, rs, name=name or output.stem, source=source or ", ".join(map(str, resultsets)),
             licence=licence, official=official, fence=fence, exclude=exclude,
         )  # fmt: skip
+        if demonstration:
+            me = current()
+            demo_lines = mark_demonstration(
+                cs,
+                sets,
+                ensemble=ensemble
+                or f"{len(sets)} result sets: {', '.join(labels)}; what varied: not stated (--ensemble)",
+                command=me["command"],
+                commit=f"{me['git_commit']} (pedcert {me['pedcert_version']})",
+            )
         write_corridor_set(cs, output)
     except (ValueError, OSError) as err:
         typer.echo(f"pedcert corridors build: {err}", err=True)
         raise typer.Exit(2) from None
+    duplicates = duplicate_warnings(source_models(sets))
+    for line in duplicates:
+        typer.echo(f"pedcert corridors build: warning: {line}", err=True)
+    text = report.text() + "".join(f"{line}\n" for line in demo_lines + [f"warning: {d}" for d in duplicates])
     rep = output.with_name(output.name + ".report.txt")
-    rep.write_text(report.text())
-    typer.echo(report.text())
+    rep.write_text(text)
+    typer.echo(text)
     typer.echo(f"corridor set: {output} ({len(cs.corridors)} corridors); report: {rep}")
 
 
@@ -79,9 +115,16 @@ def show(
     except (ValueError, OSError) as err:
         typer.echo(f"pedcert corridors show: {err}", err=True)
         raise typer.Exit(2) from None
-    typer.echo(f"corridor set {cs.name}  ({'OFFICIAL' if cs.official else 'not official'})  {cs.path}")
+    standing = (
+        "OFFICIAL" if cs.official else "DEMONSTRATION, not official" if cs.demonstration else "not official"
+    )
+    typer.echo(f"corridor set {cs.name}  ({standing})  {cs.path}")
     for k, v in cs.meta.items():
         typer.echo(f"  {k:12s} {v}")
+    for m in cs.source_models:
+        typer.echo(
+            f"  {'source':12s} {m['label']}: pedestrian sha256 {m['pedestrian_sha256'] or 'not recorded'}"
+        )
     typer.echo(
         f"{'case':7s} {'signal':8s} {'unit':4s} {'t0':>6s} {'t1':>7s} {'n':>5s} "
         f"{'width min':>10s} {'max':>9s}"

@@ -45,6 +45,14 @@ def run(
     decks_only: Annotated[
         bool, typer.Option("--decks-only", help="Write the case decks and stop (no simulation).")
     ] = False,
+    corridors: Annotated[
+        str | None,
+        typer.Option(
+            "--corridors",
+            help="Corridor set for the check: name or file; 'none' for no set. Default: the bundled "
+            "demonstration set when it is installed (never a certification), else none.",
+        ),
+    ] = None,
 ) -> None:
     """Simulate the load cases; exit 0 all ran, 3 any case failed, 2 bad input."""
     from pedcert.commands._options import (
@@ -60,6 +68,7 @@ def run(
     from pedcert.loadcase.pipeline import RunOptions, execute_run, prepare_run
     from pedcert.loadcase.report import summary_with_table7
     from pedcert.loadcase.runner import DEFAULT_SETTINGS
+    from pedcert.rules.corridors import choose_corridors, corridor_label, load_corridor_set
 
     try:
         non_empty(cases, "--cases")
@@ -83,6 +92,18 @@ def run(
     if element_size is not None and not 2.0 <= element_size <= 200.0:
         typer.echo("pedcert run: --element-size must be within [2, 200] mm", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
+    corridor_choice = choose_corridors(corridors)
+    if not no_check and corridor_choice.spec is not None:
+        # read before any simulation: a bad corridor set is bad input, not a check failure after the run
+        try:
+            cset = load_corridor_set(corridor_choice.spec)
+        except (ValueError, OSError) as err:
+            typer.echo(f"pedcert run: --corridors: {err}", err=True)
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+        label = corridor_label(cset.name, cset.official, cset.demonstration, corridor_choice.default)
+        corridor_line = f"corridor set: {label}"
+    else:
+        corridor_line = "corridor set: none" if not no_check else ""
     settings = dict(DEFAULT_SETTINGS)
     if element_size is not None:
         settings["element_size"] = element_size
@@ -90,7 +111,15 @@ def run(
         settings["t_end"] = t_end
     out.mkdir(parents=True, exist_ok=True)
     opts = RunOptions(
-        chosen, out, settings, deck=deck, deck_dir=write_decks, workers=workers, check=not no_check
+        chosen,
+        out,
+        settings,
+        deck=deck,
+        deck_dir=write_decks,
+        workers=workers,
+        check=not no_check,
+        corridors=corridor_choice.spec,
+        corridors_default=corridor_choice.default,
     )
     try:
         prepared = prepare_run(opts)
@@ -106,6 +135,8 @@ def run(
         raise typer.Exit(EXIT_OK)
     n_workers = workers or default_workers(len(chosen))
     typer.echo(f"pedcert run: {len(chosen)} case(s), {n_workers} worker(s), output {out}")
+    if corridor_line:
+        typer.echo(corridor_line)
 
     def on_done(o) -> None:
         hit = "-" if o.hit_ms is None else f"{o.hit_ms:.1f} ms"

@@ -41,6 +41,8 @@ class RunOptions:
     deck_dir: Path | None = None  # default OUT/decks
     workers: int | None = None  # default: one per case up to the cores
     check: bool = True  # the verdict and dossier after the run
+    corridors: str | None = None  # corridor-set name or file for the check; None: none
+    corridors_default: bool = False  # ``corridors`` is the bundled default set (said in the outputs)
     setup: dict | None = None  # protocol setup (None: the bundled TB 024 setup)
     executor: Executor | None = None  # e.g. a Dask client's executor; None: local processes
 
@@ -171,7 +173,14 @@ def execute_run(
         from pedcert.rules.pipeline import check_and_report, summary_lines
 
         try:
-            checked = check_and_report(rs, input_paths=[results_path], out=out, pdf=False)
+            checked = check_and_report(
+                rs,
+                input_paths=[results_path],
+                out=out,
+                pdf=False,
+                corridors=opts.corridors,
+                corridors_default=opts.corridors_default,
+            )
         except (ValueError, OSError) as err:
             result.check_error = str(err)
         else:

@@ -16,7 +16,7 @@ def corridor_figure(cs: CorridorSet, case: str) -> Figure:
     rows = max(1, (len(signals) + 1) // 2)
     fig = Figure(figsize=(8.0, 1.9 * rows + 0.5), layout="constrained")
     FigureCanvasAgg(fig)
-    fig.suptitle(f"{cs.name} {case} ({'official' if cs.official else 'not official'})", fontsize=9)
+    fig.suptitle(f"{cs.name} {case} ({cs.marking})", fontsize=9)
     for k, s in enumerate(signals):
         cor = cs.corridors[(case, s)]
         ax = fig.add_subplot(rows, 2, k + 1)

@@ -22,6 +22,7 @@ from pedcert.criteria import (
     quality_notes,
 )
 from pedcert.results.case import CaseResult, ResultSet
+from pedcert.rules.corridor_sources import source_warning
 from pedcert.rules.corridors import CorridorSet
 from pedcert.rules.ruleset import RuleSet
 from pedcert.rules.signals import signal_channel, signal_unit, signal_values
@@ -566,8 +567,19 @@ def check_result_set(
             "path": str(cset.path) if cset.path else None,
             "sha256": corridor_sha256,
             **{k: cset.meta.get(k, "") for k in ("source", "method", "date", "licence")},
+            "demonstration": cset.demonstration,
+            "marking": cset.marking,
+            **(
+                {k: cset.meta.get(k, "") for k in ("ensemble", "command", "commit")}
+                | {"source_models": cset.source_models}
+                if cset.demonstration or cset.source_models
+                else {}
+            ),
         }
     )
+    warning = source_warning(cset, results)
+    if warning:
+        findings.append(Finding("-", "pedestrian deck", "corridor_source", warning, "warning"))
     return Verdict(
         passed=passed,
         rule_set={

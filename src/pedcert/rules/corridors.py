@@ -6,6 +6,8 @@ One HDF5 file per corridor set::
     /                         attrs: format = "pedcert-corridors", format_version = 1,
                               name, source, method, date, licence, official (bool),
                               description, rule_set
+                              optional (a demonstration set): demonstration (bool), ensemble,
+                              command, commit, source_models (JSON list of {label, pedestrian_sha256})
     /cases/<CASE>             attrs (optional): hit_ref_ms, hit_min_ms, hit_max_ms
     /cases/<CASE>/<SIGNAL>/   attrs: unit ("mm" for HC_x ..., "kN" for HBM_GV)
         time_ms (n,)  strictly increasing, t = 0 at C
@@ -16,6 +18,8 @@ The loader rejects anything else with a message naming the file, case and signal
 
 from __future__ import annotations
 
+import json
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -28,6 +32,15 @@ from pedcert.rules.signals import signal_unit
 FORMAT = "pedcert-corridors"
 FORMAT_VERSION = 1
 META_KEYS = ("name", "source", "method", "date", "licence", "description", "rule_set")
+#: Optional text attributes of a demonstration set: the ensemble (members, what varied), the command
+#: line that built it and pedcert's commit. Files without them stay readable (format_version 1).
+DEMO_META_KEYS = ("ensemble", "command", "commit")
+#: The bundled demonstration set that ``pedcert check`` and ``pedcert run`` use when no
+#: ``--corridors`` is given and ``reference_data/corridors/<name>.h5`` exists (issue 18).
+DEFAULT_CORRIDOR_SET = "pedcert-demo-v1"
+#: ``--corridors none``: no corridor set, even where the default exists.
+NO_CORRIDORS = "none"
+_SHA256 = re.compile(r"[0-9a-f]{64}")
 
 
 @dataclass
@@ -52,10 +65,25 @@ class CorridorSet:
     corridors: dict[tuple[str, str], Corridor] = field(default_factory=dict)
     hit: dict[str, dict[str, float]] = field(default_factory=dict)
     path: Path | None = None
+    #: Built from pedcert's own pedestrian variants: a pass against it is never a certification.
+    demonstration: bool = False
+    #: Every source result set: {"label", "pedestrian_sha256"} (None where the source records none).
+    source_models: list[dict] = field(default_factory=list)
 
     @property
     def name(self) -> str:
         return self.meta.get("name", "")
+
+    @property
+    def marking(self) -> str:
+        """How every output names the set's standing."""
+        return corridor_marking(self.official, self.demonstration)
+
+    def sources_with(self, pedestrian_sha256: str | None) -> list[str]:
+        """Labels of the source result sets whose pedestrian deck has this sha256."""
+        if not pedestrian_sha256:
+            return []
+        return [m["label"] for m in self.source_models if m.get("pedestrian_sha256") == pedestrian_sha256]
 
     def get(self, case: str, signal: str) -> Corridor | None:
         return self.corridors.get((case, signal))
@@ -65,8 +93,44 @@ class CorridorSet:
         return sorted({c for c, _ in self.corridors})
 
 
+def corridor_marking(official: bool, demonstration: bool) -> str:
+    if demonstration:
+        return "demonstration, not official"
+    return "official" if official else "not official"
+
+
+def corridor_label(name: str, official: bool, demonstration: bool, default: bool = False) -> str:
+    """'NAME (official|not official|demonstration, not official[; default])', as outputs print it."""
+    return f"{name} ({corridor_marking(official, demonstration)}{'; default' if default else ''})"
+
+
 def corridor_dir() -> Path:
     return reference_data_dir() / "corridors"
+
+
+@dataclass(frozen=True)
+class CorridorChoice:
+    """What ``--corridors`` resolved to: ``spec`` (name or file; None: no corridor set) and whether it
+    is the bundled default."""
+
+    spec: str | None
+    default: bool = False
+
+
+def default_corridor_file() -> Path:
+    return corridor_dir() / f"{DEFAULT_CORRIDOR_SET}.h5"
+
+
+def choose_corridors(option: str | None) -> CorridorChoice:
+    """``--corridors`` of ``pedcert check`` and ``pedcert run``: None -> the bundled default set when its
+    file exists (else no set, as before it was bundled); "none" -> no set; anything else as given."""
+    if option is None:
+        path = default_corridor_file()
+        # the file's path, not the name: a file called like the set in the working folder must not win
+        return CorridorChoice(str(path), True) if path.is_file() else CorridorChoice(None)
+    if option == NO_CORRIDORS:
+        return CorridorChoice(None)
+    return CorridorChoice(option)
 
 
 def resolve_corridor_set(name_or_file: str) -> Path:
@@ -140,7 +204,23 @@ def load_corridor_set(name_or_file: str | Path) -> CorridorSet:
                 f"{path}: root attribute 'official' must be a boolean (true/false), "
                 f"got {type(official).__name__} {official!r}"
             )
-        cs = CorridorSet(meta, bool(official), path=path)
+        demonstration = fh.attrs.get("demonstration", False)
+        if not isinstance(demonstration, bool | np.bool_):
+            raise ValueError(
+                f"{path}: root attribute 'demonstration' must be a boolean (true/false), "
+                f"got {type(demonstration).__name__} {demonstration!r}"
+            )
+        if official and demonstration:
+            raise ValueError(
+                f"{path}: root attributes 'official' and 'demonstration' are both true; "
+                "a set cannot be both official and demonstration"
+            )
+        for k in DEMO_META_KEYS:
+            if k in fh.attrs:
+                meta[k] = str(fh.attrs[k])
+        cs = CorridorSet(meta, bool(official), path=path, demonstration=bool(demonstration))
+        if "source_models" in fh.attrs:
+            cs.source_models = _source_models(fh.attrs["source_models"], path)
         if "cases" not in fh:
             raise ValueError(f"{path}: group /cases missing")
         for case, g in fh["cases"].items():
@@ -165,9 +245,31 @@ def load_corridor_set(name_or_file: str | Path) -> CorridorSet:
     return cs
 
 
+def _source_models(raw, path: Path) -> list[dict]:
+    """The ``source_models`` attribute: a JSON list of {label: text, pedestrian_sha256: 64 hex or null}."""
+    where = f"{path}: root attribute 'source_models'"
+    try:
+        models = json.loads(raw.decode() if isinstance(raw, bytes) else str(raw))
+    except json.JSONDecodeError as err:
+        raise ValueError(f"{where}: not JSON ({err})") from None
+    if not isinstance(models, list):
+        raise ValueError(f"{where}: expected a JSON list of {{label, pedestrian_sha256}}")
+    for i, m in enumerate(models):
+        if not isinstance(m, dict) or not isinstance(m.get("label"), str) or "pedestrian_sha256" not in m:
+            raise ValueError(f'{where}[{i}]: expected {{"label": text, "pedestrian_sha256": ...}}, got {m!r}')
+        sha = m["pedestrian_sha256"]
+        if sha is not None and not (isinstance(sha, str) and _SHA256.fullmatch(sha)):
+            raise ValueError(
+                f"{where}[{i}]: pedestrian_sha256 must be 64 lower-case hex digits or null, got {sha!r}"
+            )
+    return [{"label": m["label"], "pedestrian_sha256": m["pedestrian_sha256"]} for m in models]
+
+
 def write_corridor_set(cs: CorridorSet, path: Path) -> Path:
     """Write ``cs`` in the documented format (validating each corridor first)."""
     path = Path(path)
+    if cs.official and cs.demonstration:
+        raise ValueError(f"corridor set {cs.name}: a set cannot be both official and demonstration")
     for (case, signal), c in cs.corridors.items():
         validate_corridor(c, f"corridor {case}/{signal}")
     try:
@@ -182,6 +284,15 @@ def write_corridor_set(cs: CorridorSet, path: Path) -> Path:
         for k in META_KEYS:
             fh.attrs[k] = str(cs.meta.get(k, ""))
         fh.attrs["official"] = bool(cs.official)
+        # Written only for a demonstration set, so that a set built without --demonstration is
+        # byte-for-byte what it was before these attributes existed.
+        if cs.demonstration:
+            fh.attrs["demonstration"] = True
+        for k in DEMO_META_KEYS:
+            if k in cs.meta:
+                fh.attrs[k] = str(cs.meta[k])
+        if cs.source_models:
+            fh.attrs["source_models"] = json.dumps(cs.source_models)
         cases = fh.create_group("cases")
         for case in sorted({c for c, _ in cs.corridors} | set(cs.hit)):
             g = cases.require_group(case)

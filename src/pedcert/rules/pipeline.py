@@ -22,6 +22,7 @@ def check_and_report(
     input_paths: list[Path],
     rule_set: str = "tb024-v1-am50",
     corridors: str | None = None,
+    corridors_default: bool = False,
     out: Path = Path("pedcert-out"),
     junit: Path | None = None,
     json_path: Path | None = None,
@@ -36,6 +37,9 @@ def check_and_report(
     ``landmarks`` (name -> (3,) mm, vehicle frame) are the initial-posture points for every case
     that carries none (``pedcert check --landmarks FILE``); ``only_case`` restricts the scope,
     which verdict.json records (a subset is never ``certified``).
+
+    ``corridors``: a corridor-set name or file, None for none; ``corridors_default`` records that it is
+    the bundled default (:func:`pedcert.rules.corridors.choose_corridors` resolves ``--corridors``).
 
     ``pdf`` prints the same XHTML with WeasyPrint (extra ``pedcert[pdf]``); without it the call
     fails before any check with PdfUnavailable (a ValueError naming the extra).
@@ -91,6 +95,8 @@ def check_and_report(
     from pedcert.provenance import current
 
     verdict.checker = current()
+    if cset is not None:
+        verdict.corridor_set["default"] = corridors_default
     verdict.scope = {
         "cases": list(rs.hit_limits),
         "full": list(rs.hit_limits) == all_cases,
@@ -143,14 +149,24 @@ def summary_lines(verdict: Verdict) -> list[str]:
             [f"        ! ... {len(errs) - 3} more"] if len(errs) > 3 else []
         )
     c = verdict.counts()
-    cs = verdict.corridor_set
-    cs_text = f"{cs['name']} ({'official' if cs['official'] else 'not official'})" if cs["name"] else "none"
     lines.append(
-        f"corridor set: {cs_text}; checks: {c['passed']} passed, {c['failed']} failed, "
-        f"{c['not evaluated']} not evaluated"
+        f"corridor set: {corridor_set_text(verdict.corridor_set)}; checks: {c['passed']} passed, "
+        f"{c['failed']} failed, {c['not evaluated']} not evaluated"
     )
+    lines += [f"warning: {f.message}" for f in verdict.findings if f.kind == "corridor_source"]
     lines += verdict_banner(verdict)
     return lines
+
+
+def corridor_set_text(cs: dict) -> str:
+    """'NAME (official|not official|demonstration, not official[; default])' or 'none'."""
+    if not cs.get("name"):
+        return "none"
+    from pedcert.rules.corridors import corridor_label
+
+    return corridor_label(
+        cs["name"], cs.get("official") is True, cs.get("demonstration") is True, bool(cs.get("default"))
+    )
 
 
 def verdict_banner(verdict: Verdict) -> list[str]:

@@ -10,6 +10,8 @@ from pathlib import Path
 from pedcert.results.case import CaseResult
 
 NO_LANDMARKS = "not evaluated: no landmarks in the result set"
+#: The headline of a complete pass of every case against a demonstration corridor set (issue 18).
+DEMO_PASS = "PASS against demonstration corridors — not a certification"
 
 #: Named states of one check. Only "passed" and "failed" are evaluated states.
 STATES = (
@@ -156,9 +158,15 @@ class Verdict:
         return bool(self.scope.get("full", True))
 
     @property
+    def demonstration(self) -> bool:
+        """The corridor set is a demonstration set (built from pedcert's own pedestrian variants)."""
+        return (self.corridor_set or {}).get("demonstration") is True
+
+    @property
     def certified(self) -> bool:
-        """Every rule of every load case of the rule set evaluated and passed."""
-        return self.passed and self.complete and self.full_scope
+        """Every rule of every load case of the rule set evaluated and passed, against corridors that
+        can certify: never against a demonstration set (issue 18)."""
+        return self.passed and self.complete and self.full_scope and not self.demonstration
 
     @property
     def headline(self) -> str:
@@ -173,6 +181,8 @@ class Verdict:
             return f"CERTIFIED (every rule of every load case evaluated and passed; {on})"
         if not self.passed:
             return "FAIL"
+        if self.complete and self.full_scope:  # only a demonstration set stops this from certifying
+            return DEMO_PASS
         if not self.complete:
             n = sum(len(w) for w in self.not_evaluated().values())
             return f"PASS (incomplete: {n} rule(s) not evaluated; not a certification)"
@@ -197,7 +207,8 @@ class Verdict:
         return {
             "passed": self.passed,  # every evaluated rule passed
             "complete": self.complete,  # every rule evaluated
-            "certified": self.certified,  # passed and complete over every case of the rule set
+            "certified": self.certified,  # passed and complete over every case, not a demonstration set
+            "demonstration_corridors": self.demonstration,  # the corridor set cannot certify
             "scope": self.scope or {"cases": list(self.cases), "full": True},
             "not_evaluated": self.not_evaluated(),
             "rule_set": self.rule_set,
