@@ -74,8 +74,8 @@ def check(
     from pedcert.rules.corridors import choose_corridors
     from pedcert.rules.pipeline import check_and_report, summary_lines
 
-    chosen = choose_corridors(corridors)
     try:
+        chosen = choose_corridors(corridors)
         if pdf and not no_pdf:
             from pedcert.report.pdf import require_pdf
 

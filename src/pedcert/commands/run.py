@@ -92,18 +92,17 @@ def run(
     if element_size is not None and not 2.0 <= element_size <= 200.0:
         typer.echo("pedcert run: --element-size must be within [2, 200] mm", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    corridor_choice = choose_corridors(corridors)
-    if not no_check and corridor_choice.spec is not None:
-        # read before any simulation: a bad corridor set is bad input, not a check failure after the run
-        try:
-            cset = load_corridor_set(corridor_choice.spec)
-        except (ValueError, OSError) as err:
-            typer.echo(f"pedcert run: --corridors: {err}", err=True)
-            raise typer.Exit(EXIT_BAD_INPUT) from None
+    # read before any simulation: a bad corridor set is bad input, not a check failure after the run
+    try:
+        corridor_choice = choose_corridors(corridors)
+        cset = None if no_check or corridor_choice.spec is None else load_corridor_set(corridor_choice.spec)
+    except (ValueError, OSError) as err:
+        typer.echo(f"pedcert run: --corridors: {err}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    corridor_line = "" if no_check else "corridor set: none"
+    if cset is not None:
         label = corridor_label(cset.name, cset.official, cset.demonstration, corridor_choice.default)
         corridor_line = f"corridor set: {label}"
-    else:
-        corridor_line = "corridor set: none" if not no_check else ""
     settings = dict(DEFAULT_SETTINGS)
     if element_size is not None:
         settings["element_size"] = element_size
