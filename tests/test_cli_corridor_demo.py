@@ -16,6 +16,9 @@ from pedcert.results.hdf5 import write_results
 from pedcert.rules.verdict import DEMO_PASS
 from pedcert.testing import reference_landmarks, synthetic_result_set
 
+# the default-set lookup is what these tests are about (tests/conftest.py hides it elsewhere)
+pytestmark = pytest.mark.default_corridors
+
 SHA_REF = "1" * 64
 SHA_ARMS = "2" * 64
 DEFAULT_LINE = "corridor set: pedcert-demo-v1 (demonstration, not official; default)"

@@ -266,6 +266,7 @@ def test_source_models_duplicates_and_missing_hashes():
 # --- the default set -------------------------------------------------------------------------------------
 
 
+@pytest.mark.default_corridors
 def test_default_set_present_absent_and_none(tmp_path, monkeypatch):
     monkeypatch.setattr(corridors_mod, "corridor_dir", lambda: tmp_path)
     assert choose_corridors(None) == CorridorChoice(None)  # absent: no set, as before it was bundled
@@ -291,3 +292,14 @@ def test_verdict_json_carries_the_marking(tmp_path, rs):
     assert j["demonstration_corridors"] is True and j["corridor_set"]["source_models"][0]["label"] == "ref"
     j = json.loads(write_json(check_result_set(res, rs, None), tmp_path / "n.json").read_text())
     assert j["demonstration_corridors"] is False and "marking" not in j["corridor_set"]
+
+
+def test_the_suite_hides_the_bundled_default_unless_marked(tmp_path, monkeypatch):
+    """tests/conftest.py: without the default_corridors marker a bundled pedcert-demo-v1.h5 is not seen,
+    so the tests that check without --corridors keep meaning "no corridor set"."""
+    monkeypatch.setattr(corridors_mod, "corridor_dir", lambda: tmp_path)
+    write_corridor_set(
+        corridor_set_around(synthetic_result_set(["FCR40"]), ["HC_z"]),
+        tmp_path / f"{DEFAULT_CORRIDOR_SET}.h5",
+    )
+    assert choose_corridors(None) == CorridorChoice(None)
