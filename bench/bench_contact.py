@@ -81,7 +81,8 @@ def main() -> None:
         fz = h.channels["contact_C_fz"][-1]
         weight = with_c.point_mass.sum() * G
         print(
-            f"{nseg:6d} segments: {per * 1e6:8.1f} us/cycle contact, {per * 1e9 / nseg:6.0f} ns per segment-cycle "
+            f"{nseg:6d} segments: {per * 1e6:8.1f} us/cycle contact, "
+            f"{per * 1e9 / nseg:6.0f} ns per segment-cycle "
             f"({tc:.2f} s with, {tb:.2f} s without); "
             f"status {h.status}; normal force / weight at end {fz / weight:.4f}"
         )

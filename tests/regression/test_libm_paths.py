@@ -40,7 +40,10 @@ def test_fcr40_history_is_the_same_without_the_fma_and_avx2_paths_of_libm_and_nu
     }
     done = subprocess.run(
         [sys.executable, "-c", SCRIPT.format(root=str(ROOT), out=str(out))],
-        env=env, capture_output=True, text=True, timeout=600,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert done.returncode == 0, done.stderr[-2000:]
     here = run_history(threads=1)

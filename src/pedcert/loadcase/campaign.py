@@ -21,7 +21,6 @@ from pathlib import Path
 STATUSES = ("ok", "no_head_impact", "unstable", "error")
 
 
-
 def local_process_pool(workers: int, initializer=None) -> ProcessPoolExecutor:
     """Worker processes started with 'spawn', not 'fork': a process that has already run the kernel with
     OpenMP threads (a test session, a library caller) holds libgomp's thread pool, and a forked child

@@ -90,7 +90,12 @@ def step_report(cm, steps: int | None = None) -> StepReport:
             pid = cm.part_ids[int(row)] if int(row) < len(cm.part_ids) else int(row)
             parts.append(
                 PartSteps(
-                    int(pid), side, kind, int(finite.size), float(finite.min()), float(np.median(finite)),
+                    int(pid),
+                    side,
+                    kind,
+                    int(finite.size),
+                    float(finite.min()),
+                    float(np.median(finite)),
                     float(madd[sel].sum()),
                 )
             )

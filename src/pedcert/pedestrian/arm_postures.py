@@ -29,7 +29,7 @@ WHOLE_BODY_REFUSAL = (
     "pedcert.pedestrian.builder solves the leg-length and trunk-length scales from the AC and HC "
     "heights, so a leg, torso or head variant would change the body's segment lengths, not only its "
     "posture, and the builder has no shoe-sole angle (postures 7, 8) and no torso or neck angle "
-    "(C7x, postures 5, 6, 10, 11); postures 1-3 differ only in the arms: use kind = \"arm_posture\" "
+    '(C7x, postures 5, 6, 10, 11); postures 1-3 differ only in the arms: use kind = "arm_posture" '
     "(levels 1, 2, 3), or give a repositioned deck as study.deck (one study per posture)"
 )
 
