@@ -110,3 +110,26 @@ def test_builder_quartile_fence_and_per_case_exclusion(rs):
 def test_builder_needs_two_sets(rs):
     with pytest.raises(ValueError, match="at least two"):
         build_corridor_set([("a", synthetic_result_set(["FCR40"]))], rs, name="t", source="x")
+
+
+def test_every_source_lies_inside_its_own_corridors_with_off_grid_output_times(rs):
+    """Three sources (HC_x = -g t^2/200, g = 1.0, 1.2, 0.8) whose output times run 8e-7 slow against the
+    0.1 ms grid (a real run writes 0.10000008 ms steps). The set's bounds are two of the sources
+    themselves, so every corridor check of every source must pass. The checks compare at the corridor's
+    samples with the submission resampled as the builder resampled it; interpolating the bounds at the
+    submission's own times instead put the upper source (concave, g = 0.8) about 1e-5 mm above its own
+    envelope (issue 18: the bundled pedestrian failed its own demonstration set that way)."""
+    from pedcert.rules.checks import check_case
+
+    sets = []
+    for lab, g in (("a", 1.0), ("b", 1.2), ("c", 0.8)):
+        r = synthetic_result_set(["FCR40"], gain=g)
+        case = r.cases["FCR40"]
+        case.time_ms = np.asarray(case.time_ms, dtype=float) * (1.0 + 8e-7)
+        sets.append((lab, r))
+    cs, _ = build_corridor_set(sets, rs, name="t", source="test", date="2026-01-01")
+    for lab, r in sets:
+        cv = check_case(r.cases["FCR40"], rs, cs)
+        corridor = [c for c in cv.checks if c.rule in SIGNALS]
+        assert len(corridor) == len(SIGNALS)
+        assert all(c.state == "passed" for c in corridor), (lab, [(c.rule, c.margin) for c in corridor])

@@ -245,12 +245,16 @@ def _corridor_check(
     sel = np.flatnonzero((t >= start - 1e-9) & (t <= end + 1e-9))
     if sel.size == 0:
         return _failed(signal, f"no submitted sample inside the window [{start:g}, {end:g}] ms", unit)
-    ts, ys = t[sel], y[sel]
-    # Sample times on the same 0.1 ms grid differ by float noise (1e-14 ms); snap both to 1e-6 ms
-    # so a sample on a corridor sample takes its exact bounds.
-    tq, tc = np.round(ts, 6), np.round(cor.time_ms, 6)
-    lo = np.interp(tq, tc, cor.lower)
-    hi = np.interp(tq, tc, cor.upper)
+    # The submission is compared at the corridor's samples, resampled linearly exactly as
+    # corridor_build resampled its sources: a source lies inside its own envelope bit for bit,
+    # whatever its output times (0.1 ms after a C of 0.5000004 ms is not on the grid).
+    tc = np.asarray(cor.time_ms, dtype=float)
+    selc = np.flatnonzero((tc >= start - 1e-9) & (tc <= min(end, float(t[sel[-1]])) + 1e-9))
+    if selc.size == 0:
+        return _failed(signal, f"no corridor sample inside the window [{start:g}, {end:g}] ms", unit)
+    ts = tc[selc]
+    ys = np.interp(ts, t, y)
+    lo, hi = cor.lower[selc], cor.upper[selc]
     m = np.minimum(ys - lo, hi - ys)
     # Exceedance is a margin below -FLOAT_TOL (round-off of the bounds, not an engineering allowance).
     outside = m < -FLOAT_TOL * np.maximum(1.0, np.abs(ys))
