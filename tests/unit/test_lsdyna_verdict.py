@@ -97,8 +97,11 @@ def test_corridor_failure_is_the_same_from_every_format(tmp_path, rules, signals
     failed = {c.rule for c in ref.checks if c.state == "failed"}
     assert "HC_x" in failed and "HIT" not in failed
     first = {c.rule: c for c in ref.checks}["HC_x"].first_exceedance_ms
+    # Within one 0.1 ms corridor sample: the 5 printed digits of nodout can move the crossing to the
+    # next sample (89.5 -> 89.6 ms); 1e-9 only absorbs the float sum 89.6 = 89.60000000000001.
     for cv in verdicts.values():
-        assert {c.rule: c for c in cv.checks}["HC_x"].first_exceedance_ms == pytest.approx(first, abs=0.1)
+        first_f = {c.rule: c for c in cv.checks}["HC_x"].first_exceedance_ms
+        assert first_f == pytest.approx(first, abs=0.1 + 1e-9)
 
 
 def test_signals_survive_the_lsdyna_road_to_the_printed_digit(tmp_path):
