@@ -22,16 +22,9 @@ import dataclasses
 import sys
 from pathlib import Path
 
-import pandas as pd
-
 from pedcert.study.calibrate import check_targets, load_targets, objective, propose, responses_by_run
 from pedcert.study.engine import StudyOptions, run_study
 from pedcert.study.spec import StudyError, load_study
-
-
-def _rows(out: Path) -> list[dict]:
-    df = pd.read_csv(out / "study.csv")
-    return df.astype(object).where(df.notna(), None).to_dict("records")
 
 
 def _checks_md(resp, targets) -> list[str]:
@@ -65,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     opts = StudyOptions(a.out, a.executor, None, a.workers)
     res = run_study(st, opts, on_progress=lambda line: print(line, file=sys.stderr))
-    rows = _rows(a.out)
+    rows = res.rows  # the study's tidy rows, as written to OUT/study.csv
     names = [f.name for f in st.factors]
     resp = responses_by_run(rows)
     md = [
@@ -87,8 +80,8 @@ def main(argv: list[str] | None = None) -> int:
     md += _checks_md(prop.predicted, targets)
     if not a.no_verify:
         ver = dataclasses.replace(st, name=f"{st.name}-verify", design="points", points=[dict(prop.x)])
-        run_study(ver, dataclasses.replace(opts, out=a.out / "verify"))
-        vresp = responses_by_run(_rows(a.out / "verify"))
+        vres = run_study(ver, dataclasses.replace(opts, out=a.out / "verify"))
+        vresp = responses_by_run(vres.rows)
         got = next(iter(vresp.values()), {})
         md += ["", f"verified (OUT/verify): objective {objective(got, targets):.2f}", ""]
         md += _checks_md(got, targets)

@@ -9,8 +9,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import pandas as pd
-
 from pedcert.study.calibrate import (
     check_targets,
     load_targets,
@@ -19,6 +17,7 @@ from pedcert.study.calibrate import (
     sensitivity_markdown,
 )
 from pedcert.study.spec import load_study
+from pedcert.study.table import read_table
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -27,8 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, required=True, help="The study's output folder (study.csv).")
     a = ap.parse_args(argv)
     st = load_study(a.study)
-    df = pd.read_csv(a.out / "study.csv")
-    rows = df.astype(object).where(df.notna(), None).to_dict("records")
+    rows = read_table(a.out)
     names = [f.name for f in st.factors]
     baseline = {f.name: f.baseline for f in st.factors}
     srows = sensitivity(rows, names, baseline)

@@ -98,6 +98,14 @@ def write_table(rows: list[dict], out: Path) -> dict[str, Path]:
     return files
 
 
+def read_table(out: Path) -> list[dict]:
+    """The rows of a finished study's ``OUT/study.csv`` (missing values as None), as tidy_rows gave them."""
+    import pandas as pd
+
+    df = pd.read_csv(Path(out) / "study.csv")
+    return df.astype(object).where(df.notna(), None).to_dict("records")
+
+
 def is_numeric_column(col: str) -> bool:
     """Responses, peak forces, quality figures, masses and times: float64 in the table."""
     return col in RESPONSES or col.startswith(("peak_", "q_")) or col.endswith(("_kg", "_kN", "_s"))
